@@ -136,6 +136,10 @@ def _flatten(value) -> str:
     return fmt(value)
 
 
+#: Input tables whose fields may come from a library entry or a test record (with a "source" column).
+_SOURCED_TABLES = ("material", "wall")
+
+
 def build_inputs(ctx: ReportContext) -> list[Block]:
     scene, units = ctx.scene, scene_units()
     blocks: list[Block] = [Text(f"Scene file: {ctx.report.scene_file or '(given in memory)'}; kind of scene: {ctx.report.scene_kind.replace('_', ' ')}. Units as shown; the scene's SHA-256 is {ctx.report.hashes.get('scene', '-')}.", "note")]
@@ -143,18 +147,19 @@ def build_inputs(ctx: ReportContext) -> list[Block]:
         table = scene.get(key)
         if not table:
             continue
-        provenance = table.get("provenance", {}) if key == "material" else {}
+        sourced = key in _SOURCED_TABLES
+        provenance = table.get("provenance", {}) if sourced else {}
         rows = []
         for name, value in table.items():
             if name == "provenance" or value is None or value == {} or value == []:
                 continue
             unit = units.get(f"{key}.{name}", "")
             shown = _flatten(value) + (f" {unit}" if unit and not isinstance(value, (dict, str)) else "")
-            if key == "material":
+            if sourced:
                 rows.append([name, shown, provenance.get(name, "given in the scene")])
             else:
                 rows.append([name, shown])
-        header, widths = (["field", "value", "source"], [1.6, 2.2, 4.0]) if key == "material" else (["field", "value"], [1.6, 6.2])
+        header, widths = (["field", "value", "source"], [1.6, 2.2, 4.0]) if sourced else (["field", "value"], [1.6, 6.2])
         blocks.append(Table(header, rows, widths=widths, caption=title))
     checks = scene.get("checks") or {}
     if checks:

@@ -140,7 +140,8 @@ def _inputs(wb: Workbook, ctx: ReportContext) -> None:
     for table, fields in ctx.scene.items():
         if not isinstance(fields, dict) or table in ("options", "checks", "project"):
             continue
-        provenance = fields.get("provenance", {}) if table == "material" else {}
+        sourced = table in ("material", "wall")
+        provenance = fields.get("provenance", {}) if sourced else {}
         for name, value in fields.items():
             if name == "provenance" or value is None or value == {}:
                 continue
@@ -148,7 +149,7 @@ def _inputs(wb: Workbook, ctx: ReportContext) -> None:
             _put(ws, row, 2, name)
             _put(ws, row, 3, value if isinstance(value, (int, float, str, bool)) else str(value))
             _put(ws, row, 4, units.get(f"{table}.{name}", ""))
-            _put(ws, row, 5, provenance.get(name, "given in the scene" if table == "material" else ""))
+            _put(ws, row, 5, provenance.get(name, "given in the scene" if sourced else ""))
             row += 1
     check_units = {c.name: c.unit for c in ctx.report.checks if c.unit}  # the unit each criterion reported
     for name, value in (ctx.scene.get("checks") or {}).items():

@@ -49,7 +49,7 @@ import pluggy
 
 from silocheck import __version__, guard, hookspecs
 from silocheck.checks import CheckDefinition
-from silocheck.errors import PluginError
+from silocheck.errors import PluginError, SilocheckError
 from silocheck.materials import MaterialDatabase, MaterialSource
 from silocheck.methods import Method
 
@@ -65,6 +65,7 @@ BUILTIN_METHODS_PACKAGE = "silocheck_methods"
 #: Built-in plugin modules, registered through the same mechanism as third-party plugins.
 DEFAULT_PLUGINS: tuple[str, ...] = (
     "silocheck.materials.library",
+    "silocheck.labdata.source",
     "silocheck.checks",
     "silocheck_methods.janssen",
     "silocheck_methods.walker",
@@ -475,11 +476,26 @@ class _GuardedSource:
         self._source, self._plugin = source, plugin
         self.name, self.priority, self.description = source.name, source.priority, str(getattr(source, "description", ""))
 
-    def entries(self):
-        c = guard.call(lambda: list(self._source.entries()), limit=IMPORT_TIME_LIMIT, name=f"silocheck-materials-{self.name}")
+    def _call(self, fn):
+        """Run fn guarded; a problem the source states in silocheck's terms (a corrupt store file, a name it lacks) passes as it is."""
+        c = guard.call(fn, limit=IMPORT_TIME_LIMIT, name=f"silocheck-materials-{self.name}")
+        if isinstance(c.error, SilocheckError) and not isinstance(c.error, PluginError):
+            raise c.error
         if not c.ok:
             raise PluginError(c.problem(f"material source {self.name!r} of {self._plugin}", IMPORT_TIME_LIMIT))
         return c.value
+
+    def entries(self):
+        return self._call(lambda: list(self._source.entries()))
+
+    def __getattr__(self, attr: str):
+        if attr != "versioned_entry" or not hasattr(self._source, attr):
+            raise AttributeError(attr)
+
+        def versioned_entry(name: str, version: int):
+            return self._call(lambda: self._source.versioned_entry(name, version))
+
+        return versioned_entry
 
 
 def _section_key(section: Any) -> str:

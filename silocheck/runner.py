@@ -336,7 +336,7 @@ def scene_warnings(scene: Scene, registry: Registry) -> list[str]:
             "(the methods' equations are valid beyond it, but such a value is most likely a typing error)"
         )
     if m.name:
-        entry_id = m.name.split("/")[-1]
+        entry_id = m.name.split("/")[-1].split("@")[0]
         out.extend(
             registry.materials.plausibility_warnings(entry_id, to_display(m.weight_density, "weight_density"), m.internal_friction_angle)
         )

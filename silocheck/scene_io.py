@@ -202,7 +202,47 @@ def resolve_material(table: dict[str, Any], db: MaterialDatabase) -> dict[str, A
         )
     merged["provenance"] = {k: v for k, v in provenance.items() if k not in table}
     merged["name"] = entry.qualified_id
-    merged.setdefault("source", entry.source)
+    if "source" not in table:
+        merged["source"] = entry.source
+        merged["provenance"]["source"] = f"the entry {entry.qualified_id}"
+    return merged
+
+
+def resolve_wall(table: dict[str, Any], material: dict[str, Any], db: MaterialDatabase) -> dict[str, Any]:
+    """Fill a ``[wall]`` table from the wall test of ``wall.surface`` of the scene's material.
+
+    The fitted wall yield locus tau_w = c_w + sigma_w tan(phi_w') gives ``friction_angle`` =
+    phi_w' and ``adhesion`` = c_w, so that each method can take the secant angle
+    atan(tau_w/sigma_w) at its own wall normal stress (jenike: at the outlet); a negative fitted
+    intercept is not an adhesion, so the locus is then taken through the origin at the slope
+    angle. Fields given in the table override, as for the material.
+    """
+    surface_name = table["surface"]
+    if not isinstance(surface_name, str) or not surface_name.strip():
+        raise SceneError(f"wall.surface = {toml_repr(surface_name)} must name a wall surface of a wall friction test, e.g. 'stainless 2B'")
+    if material.get("name") is None:
+        raise SceneError("wall.surface names a wall test of the material, so the scene needs material.name (an imported material)")
+    entry = db.get(material["name"])
+    surface = entry.wall_surface(surface_name)
+    merged = dict(table)
+    prov: dict[str, str] = {}
+    where = f"wall test {surface.name!r} of {entry.qualified_id} ({entry.reference or entry.source})" + (f", {surface.basis}" if surface.basis else "")
+    low, high = surface.normal_stress_range
+    if "friction_angle" not in table:
+        merged["friction_angle"] = surface.slope_angle
+        prov["friction_angle"] = f"{where}: slope angle phi_w' = {surface.slope_angle:.4g} deg of the fitted wall yield locus, sigma_w {low:.3g}-{high:.3g} kPa"
+    if "adhesion" not in table:
+        merged["adhesion"] = max(surface.adhesion, 0.0)
+        prov["adhesion"] = f"{where}: intercept c_w = {surface.adhesion:.4g} kPa" + (
+            " is negative, so the locus is taken through the origin (c_w = 0)" if surface.adhesion < 0 else ""
+        )
+    if "normal_stress_range" not in table:
+        merged["normal_stress_range"] = [low, high]
+        prov["normal_stress_range"] = f"{where}: the wall normal stresses measured"
+    if "name" not in table:
+        merged["name"] = surface.name
+        prov["name"] = f"{where}"
+    merged["provenance"] = prov
     return merged
 
 
@@ -229,6 +269,8 @@ def scene_from_dict(data: dict[str, Any], db: MaterialDatabase, source_path: str
     if not isinstance(data.get("material"), dict):
         raise SceneError("the scene has no [material] table: give at least weight_density (kN/m^3) and internal_friction_angle (deg), or a library name")
     data["material"] = resolve_material(data["material"], db)
+    if isinstance(data.get("wall"), dict) and data["wall"].get("surface") is not None:
+        data["wall"] = resolve_wall(data["wall"], data["material"], db)
     if source_path is not None:
         data["source_path"] = source_path
     try:

@@ -24,6 +24,12 @@ def _no_external_plugins(monkeypatch):
     monkeypatch.setenv("SILOCHECK_PLUGINS", "")
 
 
+@pytest.fixture(autouse=True)
+def _no_user_store(monkeypatch):
+    """Tests never read or write the user's store of imported materials: a test that needs one passes its own."""
+    monkeypatch.setenv("SILOCHECK_DB", "/nonexistent-silocheck-test-store/materials.db")
+
+
 @pytest.fixture(scope="session")
 def registry():
     """Built-in plugins only."""

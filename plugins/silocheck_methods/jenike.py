@@ -6,6 +6,7 @@ The discharge rate is the ``discharge`` method.
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -28,12 +29,15 @@ from silocheck.theory.jenike import (
     mass_flow_regime,
     outlet_for_consolidation_stress,
     size_outlet_for_storage_times,
+    wall_normal_stress_ratio,
 )
 from silocheck.theory.radial import hopper_mass_flow_limit, solve_radial_field
 from silocheck.theory.rathole import rathole_diameter_from_flow_function
 from silocheck.units import G_STANDARD, to_display
 
 DEFAULT_ARCH_FACTOR = {"conical": "cone", "wedge": "slot"}
+#: Fixed-point iterations and tolerance [deg] of the secant wall friction angle at the outlet.
+OUTLET_FRICTION_ITERATIONS, OUTLET_FRICTION_TOL = 25, 0.01
 #: Largest half-angle of the Jenike chart a run keeps for reports [deg].
 CHART_ALPHA_MAX = {"conical": 50.0, "wedge": 65.0}
 
@@ -148,6 +152,19 @@ class Jenike(Method):
             "rathole_diameter", "length", "D_f", "critical rathole diameter G(phi_t) f_c(sigma_1)/(rho_b g)", "Jenike (1964), Bulletin 123"
         ),
         value("rathole_consolidation_stress", "stress", "sigma_1", "the consolidation stress used for the rathole"),
+        value(
+            "wall_friction_angle_used",
+            "angle",
+            "phi_w",
+            "wall friction angle of the hopper used throughout: with wall adhesion, the secant angle at the outlet wall normal stress",
+        ),
+        value("wall_friction_basis", "text", "", "with wall adhesion: the wall locus and the stress where the secant angle is taken"),
+        value(
+            "outlet_wall_normal_stress",
+            "stress",
+            "sigma_w",
+            "wall normal stress at the outlet where the secant wall friction angle is taken (wall adhesion only)",
+        ),
         value("rathole_flow_function", "text", "", "the flow function whose rathole diameter governs (the largest)"),
     )
 
@@ -159,14 +176,18 @@ class Jenike(Method):
         delta, alpha = m.delta, geo.alpha
         if m.effective_friction_angle is None:
             out.warn(f"material.effective_friction_angle (delta) not given: delta = phi = {m.phi:g} deg is used for the flowing solid")
-        phi_w = effective_wall_friction(scene.hopper_wall_friction_angle, delta, out, "delta")
         rho_b = m.bulk_density
         functions = flow_functions(scene, options.flow_function_model)
+        form = options.arch_factor or DEFAULT_ARCH_FACTOR[geo.shape]
+        h = arch_factor(alpha, form)
+        if scene.wall.adhesion > 0.0 and scene.hopper.wall_friction_angle is None:
+            phi_w = self._outlet_wall_friction(ctx, geo, functions, h, delta, rho_b)
+        else:
+            phi_w = effective_wall_friction(scene.hopper_wall_friction_angle, delta, out, "delta")
+        out.value("wall_friction_angle_used", phi_w)
         regime = self._regime(ctx, delta, phi_w, alpha, geo.shape)
         if not functions:
             out.warn("no flow function (material.flow_function): the critical outlet for cohesive arching and the rathole are not computed")
-        form = options.arch_factor or DEFAULT_ARCH_FACTOR[geo.shape]
-        h = arch_factor(alpha, form)
         ff = self._flow_factor(ctx, delta, phi_w, alpha, geo.shape, h)
         if geo.shape == "wedge" and (scene.hopper.length is None or scene.hopper.length < 3.0 * scene.hopper.outlet):
             out.warn(
@@ -199,6 +220,73 @@ class Jenike(Method):
         out.cite(f"arch factor H: {h.source}")
         if ctx.charts:
             self._charts(ctx, delta, geo.shape, functions, ff, options)
+
+    # -- wall friction at the outlet -----------------------------------------------------------
+    def _outlet_wall_friction(
+        self, ctx: MethodContext, geo: HopperGeometry, functions: dict[str, FlowFunction], h: ArchFactor, delta: float, rho_b: float
+    ) -> float:
+        """The secant wall friction angle at the outlet wall normal stress, for a wall locus with adhesion.
+
+        tau_w = c_w + sigma_w tan(phi_w') gives phi_w(sigma_w) = atan(c_w/sigma_w + tan phi_w'),
+        which rises as sigma_w falls: flow design takes it where the wall stress is lowest, at
+        the outlet (silocheck docs/theory/flow_design.md#wall-friction-at-the-outlet). The outlet
+        stress depends on ff, which depends on phi_w, so the two are iterated to a fixed point.
+        """
+        scene, options, out = ctx.scene, ctx.options, ctx.out
+        wall = scene.wall
+        tan_slope, c_w = math.tan(math.radians(wall.friction_angle)), wall.adhesion
+        phi_w = min(wall.friction_angle, delta)
+        history: list[float] = []
+        where, sigma_w = "", None
+        for _ in range(OUTLET_FRICTION_ITERATIONS):
+            ff = options.flow_factor
+            if ff is None:
+                field = ctx.shared.solve(solve_radial_field, delta, phi_w, geo.alpha, geo.shape, "passive", options.rtol)
+                if not field.ok:
+                    break
+                ff = jenike_flow_factor(field.q_wall, delta, geo.alpha, h.value)
+            sizing = size_outlet_for_storage_times(functions, ff, h, rho_b, G_STANDARD) if functions else None
+            gov = sizing.results.get(sizing.governing) if sizing is not None and sizing.governing else None
+            if sizing is not None and sizing.arching == "arching_limited" and gov is not None:
+                sigma_1, where = gov.point.sigma_1_crit, "the critical outlet"
+            else:
+                sigma_1 = ff * rho_b * G_STANDARD * scene.hopper.outlet / h.value
+                where = "the outlet"
+            sigma_w = sigma_1 * wall_normal_stress_ratio(delta, phi_w)
+            new = min(math.degrees(math.atan(c_w / sigma_w + tan_slope)), delta)
+            history.append(new)
+            if abs(new - phi_w) < OUTLET_FRICTION_TOL:
+                phi_w = new
+                break
+            phi_w = new
+        else:
+            phi_w = max(history[-2:])
+            out.warn(
+                f"the outlet wall friction angle did not settle within {OUTLET_FRICTION_ITERATIONS} iterations: the larger of the last two, "
+                f"{phi_w:.3g} deg, is used"
+            )
+        if sigma_w is None:
+            phi_w = effective_wall_friction(wall.friction_angle, delta, out, "delta")
+            out.warn(
+                f"wall adhesion c_w = {to_display(c_w, 'stress'):g} kPa: the outlet stress could not be found (no radial field), "
+                f"so the slope angle phi_w' = {phi_w:g} deg is used, which understates the wall friction near the outlet"
+            )
+            return phi_w
+        out.value("outlet_wall_normal_stress", sigma_w)
+        note = (
+            f"wall yield locus tau_w = {to_display(c_w, 'stress'):.3g} kPa + sigma_w tan({wall.friction_angle:.3g} deg): phi_w = {phi_w:.3g} deg, "
+            f"the secant angle at the wall normal stress sigma_w = {to_display(sigma_w, 'stress'):.3g} kPa at {where}"
+        )
+        if phi_w >= delta:
+            note += f" (capped at delta = {delta:g} deg: the solid shears just inside the wall)"
+        out.value("wall_friction_basis", note)
+        low_high = wall.normal_stress_range
+        if low_high is not None and not low_high[0] <= sigma_w <= low_high[1]:
+            out.warn(
+                f"the outlet wall normal stress {to_display(sigma_w, 'stress'):.3g} kPa lies outside the measured range "
+                f"{to_display(low_high[0], 'stress'):.3g}-{to_display(low_high[1], 'stress'):.3g} kPa of the wall test: the wall locus is extrapolated"
+            )
+        return phi_w
 
     # -- regime and flow factor ----------------------------------------------------------------
     def _regime(self, ctx: MethodContext, delta: float, phi_w: float, alpha: float, shape: str) -> str:

@@ -18,6 +18,8 @@ from silocheck.cli.common import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED
 from silocheck.errors import SilocheckError
 from silocheck.plugins import DISABLE_VAR, ENTRY_POINT_GROUP, ENV_VAR
 
+STORE_VAR = "SILOCHECK_DB"
+
 #: The commands, in the order ``--help`` lists them: each module has ``add_parser`` and ``main``.
 COMMANDS = (run, report, methods, materials, plugins, chart)
 
@@ -40,11 +42,16 @@ examples:
   silocheck methods --outputs                       every value each method gives, with its unit
   silocheck materials list                          the curated material library
   silocheck materials show wheat                    one solid, with its source
+  silocheck materials template lab.xlsx             an empty lab workbook for shear-cell results
+  silocheck materials import lab.xlsx               reduce the tests and keep them in the user store
   silocheck plugins                                 loaded plugins, versions and hooks
   silocheck chart jenike --delta 45 -o chart.svg    a Jenike design chart from the radial field
 
 units: bare numbers in scene files are kN/m^3 (weight density), kPa (stresses), m (lengths),
 deg (angles); a string carries its own unit, e.g. "816 kg/m^3" or "200 mm".
+
+materials: a scene's material.name resolves against the curated library and the user store of
+imported test data ({STORE_VAR}, or --db; 'coal@2' pins version 2 of an imported material).
 
 plugins: installed packages with an entry point in the group '{ENTRY_POINT_GROUP}', *.py files in
 --plugins-dir DIR, and {ENV_VAR} (comma-separated names to load; empty loads none).
@@ -97,6 +104,23 @@ def _tolerant_console() -> None:
                 stream.reconfigure(errors="replace")
 
 
+@contextlib.contextmanager
+def _store_env(db: str | None):
+    """``--db DB``: the user store every material lookup of this command reads (SILOCHECK_DB), restored after."""
+    if not db:
+        yield
+        return
+    old = os.environ.get(STORE_VAR)
+    os.environ[STORE_VAR] = db
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop(STORE_VAR, None)
+        else:
+            os.environ[STORE_VAR] = old
+
+
 def _main(argv: list[str] | None) -> int:
     parser = build_parser()
     try:
@@ -107,7 +131,8 @@ def _main(argv: list[str] | None) -> int:
         parser.print_help()
         return EXIT_BAD_INPUT
     try:
-        return args.main(args)
+        with _store_env(getattr(args, "db", None)):
+            return args.main(args)
     except SilocheckError as exc:
         print(f"silocheck: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -25,6 +25,11 @@ def common_options() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(add_help=False)
     p.add_argument("--plugins-dir", action="append", default=[], metavar="DIR", help="load every *.py file in DIR as a plugin (repeatable)")
     p.add_argument("--debug", action="store_true", help="show a traceback on internal errors")
+    p.add_argument(
+        "--db",
+        metavar="DB",
+        help="the user store of imported materials (SQLite; the same as SILOCHECK_DB=DB; default ~/.local/share/silocheck/materials.db)",
+    )
     return p
 
 

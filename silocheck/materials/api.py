@@ -18,6 +18,7 @@ data files; :meth:`LibraryEntry.design_values` turns an entry into scene fields 
 from __future__ import annotations
 
 import difflib
+import math
 import re
 from collections.abc import Iterable, Sequence
 from typing import Any, Protocol
@@ -31,6 +32,24 @@ Range = tuple[float, float]
 
 def _slug(text: str) -> str:
     return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-")
+
+
+class WallSurface(BaseModel):
+    """A measured wall yield locus tau_w = c_w + sigma_w tan(phi_w') of one wall surface (display units)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    name: str = Field(description="Wall surface as the test names it, e.g. 'stainless 2B'.")
+    slope_angle: float = Field(description="phi_w', the slope angle of the fitted wall yield locus [deg].")
+    adhesion: float = Field(description="c_w, the intercept of the fitted wall yield locus [kPa] (0 for a line through the origin).")
+    normal_stress_range: tuple[float, float] = Field(description="The wall normal stresses measured [kPa], low and high.")
+    basis: str = Field("", description="The test rows the locus was fitted to.")
+
+    def secant_angle(self, sigma_w: float) -> float:
+        """phi_w(sigma_w) = atan(tau_w/sigma_w) [deg] at a wall normal stress sigma_w [kPa] > 0 (Jenike (1964))."""
+        if not sigma_w > 0.0:
+            raise ValueError(f"wall normal stress sigma_w = {sigma_w!r} kPa must be > 0")
+        return math.degrees(math.atan(self.adhesion / sigma_w + math.tan(math.radians(self.slope_angle))))
 
 
 class LibraryEntry(BaseModel):
@@ -56,6 +75,12 @@ class LibraryEntry(BaseModel):
     wall_friction_factor: float | None = Field(None, description="EN a_mu [-].")
     patch_load_factor: float | None = Field(None, description="EN C_op [-].")
     flow_function: list[tuple[float, float]] | None = Field(None, description="(sigma_1, f_c) pairs [kPa].")
+    time_flow_functions: dict[str, list[tuple[float, float]]] | None = Field(
+        None, description="Time flow functions by storage-time label ('24 h'): (sigma_1, f_c) pairs [kPa]."
+    )
+    wall_surfaces: dict[str, WallSurface] | None = Field(None, description="Measured wall yield loci by wall surface name [kPa, deg].")
+    basis: dict[str, str] | None = Field(None, description="Per field, the test rows it was reduced from (imported test data).")
+    reference: str | None = Field(None, description="Short form of the source for provenance rows (default: source).")
     path: str | None = Field(None, description="The data file this entry was read from.")
 
     @field_validator("weight_density", "internal_friction_angle")
@@ -85,7 +110,7 @@ class LibraryEntry(BaseModel):
         """
         fields: dict[str, Any] = {}
         prov: dict[str, str] = {}
-        where = f"{self.qualified_id} ({self.source})"
+        where = f"{self.qualified_id} ({self.reference or self.source})"
         if isinstance(self.internal_friction_angle, float):
             fields["internal_friction_angle"] = self.internal_friction_angle
             prov["internal_friction_angle"] = f"{where}: phi = {self.internal_friction_angle:g} deg"
@@ -100,7 +125,24 @@ class LibraryEntry(BaseModel):
             if value is not None:
                 fields[name] = [list(p) for p in value] if name == "flow_function" else value
                 prov[name] = f"{where}" + ("" if name == "flow_function" else f": {value:g} {unit}")
+        if self.time_flow_functions:
+            fields["time_flow_functions"] = {k: [list(p) for p in v] for k, v in self.time_flow_functions.items()}
+            prov["time_flow_functions"] = where
+        for name in fields:  # imported test data: say which rows each value rests on
+            if self.basis and name in self.basis:
+                prov[name] = f"{prov[name]}; {self.basis[name]}"
         return fields, prov
+
+    def wall_surface(self, name: str, field: str = "wall.surface") -> WallSurface:
+        """The measured wall locus of a surface (case, spacing and punctuation ignored), or an error naming those measured."""
+        for surface in (self.wall_surfaces or {}).values():
+            if _slug(surface.name) == _slug(name):
+                return surface
+        known = ", ".join(repr(s.name) for s in (self.wall_surfaces or {}).values())
+        raise MaterialNotFound(
+            f"{field} = {name!r}: material {self.qualified_id!r} has no wall test on that surface"
+            + (f"; its wall tests are {known}" if known else " (it has no wall tests: give wall.friction_angle instead)")
+        )
 
     @classmethod
     def unit_of(cls, field_name: str) -> str:
@@ -146,7 +188,20 @@ class MaterialDatabase:
         return self._entries
 
     def matches(self, name: str) -> list[LibraryEntry]:
-        """All entries a name can mean, best (highest priority) first."""
+        """All entries a name can mean, best (highest priority) first.
+
+        ``name@N`` (``coal@2``, ``lab/coal@2``) asks the sources that keep versions (the user
+        store of imported test data) for version N.
+        """
+        pinned = re.fullmatch(r"\s*(?:([^/@]+)/)?([^/@]+)@\s*(\d+)\s*", name)
+        if pinned:
+            library, base, version = pinned.group(1), pinned.group(2), int(pinned.group(3))
+            return [
+                src.versioned_entry(base.strip(), version)
+                for src in self.sources
+                if hasattr(src, "versioned_entry") and (library is None or library.strip().lower() == src.name)
+                and any(e.id == _slug(base) or _slug(e.title) == _slug(base) for e in src.entries())
+            ]
         if "/" in name:
             return [e for e in self.entries() if e.qualified_id == name.strip().lower()]
         key = _slug(name)

@@ -108,8 +108,19 @@ class Wall(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     name: str | None = Field(None, description="Free-text description of the wall (e.g. 'mild steel, 2B finish').")
+    surface: str | None = Field(
+        None,
+        description="Wall surface of an imported wall friction test of the material (e.g. 'stainless 2B'): friction_angle and adhesion come from its fitted wall yield locus.",
+    )
     friction_angle: WallFrictionAngle = Field(description="Wall friction angle phi_w [deg], 0 <= phi_w < 90, and phi_w <= phi for a cohesionless solid.")
     adhesion: Stress = Field(0.0, description="Wall adhesion c_w [kPa], >= 0.")
+    normal_stress_range: tuple[Stress, Stress] | None = Field(
+        None, description="Wall normal stresses of the wall test the locus was fitted to [kPa], low and high (set from wall.surface)."
+    )
+    provenance: dict[str, str] = Field(
+        default_factory=dict,
+        description="For each field taken from a wall test: where it came from. Fields not listed were given in the scene.",
+    )
 
     @property
     def phi_w(self) -> float:

@@ -304,6 +304,42 @@ class CriticalPoint(Outcome):
     crossings: tuple[float, ...] = ()
 
 
+def wall_normal_stress_ratio(delta: float, phi_w: float) -> float:
+    """sigma_w/sigma_1 at the wall of a hopper in converging (passive) flow.
+
+    Nedderman (1992) section 7.4; silocheck docs/theory/flow_design.md#wall-friction-at-the-outlet.
+
+    At the wall the Mohr circle of the flowing solid (radius p sin(delta)) meets the wall yield
+    locus at the point W' of the passive branch (silocheck docs/theory/exact_fields.md#wall-branch):
+    sigma_w = p (1 + sin(delta) cos(omega + phi_w)) with sin(omega) = sin(phi_w)/sin(delta),
+    and sigma_1 = p (1 + sin(delta)). This is the wall normal stress at the outlet of a
+    mass-flow hopper whose consolidation stress there is sigma_1 = ff sigma_1'.
+
+    Parameters
+    ----------
+    delta : float
+        Effective angle of internal friction [deg], 0 < delta < 90.
+    phi_w : float
+        Wall friction angle [deg], 0 <= phi_w <= delta.
+
+    Returns
+    -------
+    float
+        sigma_w/sigma_1 [-], in (0, 1]; 1 for a smooth wall.
+
+    >>> round(wall_normal_stress_ratio(30.0, 20.0), 4)  # omega = 43.16 deg
+    0.8172
+    >>> wall_normal_stress_ratio(40.0, 0.0)
+    1.0
+    """
+    angle_open("delta", delta, 0.0, 90.0)
+    if not 0.0 <= phi_w <= delta:
+        raise DomainError(f"phi_w = {phi_w!r} deg must lie in [0, delta = {delta:g}] deg")
+    s = math.sin(math.radians(delta))
+    omega = math.asin(min(math.sin(math.radians(phi_w)) / s, 1.0))
+    return (1.0 + s * math.cos(omega + math.radians(phi_w))) / (1.0 + s)
+
+
 def _point(arching: str, reason: str, ff: float, **fields) -> CriticalPoint:
     return CriticalPoint(arching, ff, status=ARCHING_STATUSES[arching][0], reason=reason, **fields)
 

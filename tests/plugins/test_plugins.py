@@ -185,12 +185,12 @@ def test_plugin_material_source_takes_priority(make_scene):
     from silocheck.materials import LibraryEntry
 
     class LabStore:
-        name = "lab"
+        name = "office-lab"  # not "lab": that is the built-in user store's name
         priority = 100
         description = "test store"
 
         def entries(self):
-            return [LibraryEntry(id="wheat", library="lab", title="Wheat (lab)", source="shear cell test 42", status="confirmed", weight_density=7.9, internal_friction_angle=27.0)]
+            return [LibraryEntry(id="wheat", library="office-lab", title="Wheat (lab)", source="shear cell test 42", status="confirmed", weight_density=7.9, internal_friction_angle=27.0)]
 
     module = types.ModuleType("lab_store")
 
@@ -200,10 +200,10 @@ def test_plugin_material_source_takes_priority(make_scene):
 
     module.register_material_sources = register_material_sources
     registry = load_registry(environ={"SILOCHECK_PLUGINS": ""}, extra_plugins=[module])
-    assert [e.qualified_id for e in registry.materials.matches("wheat")] == ["lab/wheat", "en1991-4/wheat", "nedderman-1992/wheat"]
+    assert [e.qualified_id for e in registry.materials.matches("wheat")] == ["office-lab/wheat", "en1991-4/wheat", "nedderman-1992/wheat"]
     from silocheck.scene_io import scene_from_dict
     from tests.conftest import BUNKER
 
     scene = scene_from_dict({**BUNKER, "material": {"name": "wheat"}}, registry.materials)
-    assert scene.material.weight_density == 7900.0 and scene.material.name == "lab/wheat"
+    assert scene.material.weight_density == 7900.0 and scene.material.name == "office-lab/wheat"
     assert "shear cell test 42" in scene.material.provenance["weight_density"]
