@@ -11,6 +11,7 @@ from silocheck.context import MethodContext
 from silocheck.methodkit import HopperGeometry, effective_wall_friction, flag_limit
 from silocheck.methods import Applicability, Method, profile, value
 from silocheck.theory.radial import hopper_mass_flow_limit, radial_wall_stresses, solve_radial_field
+from silocheck.units import to_display
 
 
 class RadialFieldOptions(BaseModel):
@@ -83,6 +84,12 @@ class RadialField(Method):
         geo = HopperGeometry.from_scene(scene)
         delta = scene.material.delta
         phi_w = effective_wall_friction(scene.hopper_wall_friction_angle, delta, out, "delta")
+        if scene.wall.adhesion > 0.0 and scene.hopper.wall_friction_angle is None:
+            out.warn(
+                f"wall adhesion c_w = {to_display(scene.wall.adhesion, 'stress'):g} kPa is not part of the radial field: it uses the slope angle "
+                f"phi_w = {phi_w:g} deg of the wall yield locus throughout (jenike takes the larger secant angle at the outlet, so its "
+                "mass-flow limit is lower)"
+            )
         limit = ctx.shared.solve(hopper_mass_flow_limit, delta, phi_w, geo.shape)
         if limit.ok:
             out.value("mass_flow_limit", limit.alpha_c)

@@ -20,15 +20,24 @@ class SilocheckArgumentParser(argparse.ArgumentParser):
         self.exit(2, f"silocheck: error: {message}\n")
 
 
-def common_options() -> argparse.ArgumentParser:
-    """The options every command takes (--plugins-dir, --debug)."""
+def common_options(nested: bool = False) -> argparse.ArgumentParser:
+    """The options every command takes (--plugins-dir, --debug, --db).
+
+    ``nested``: for the actions of a command (``materials list``), which take the same options
+    again: their defaults are left out, so that an option given before the action
+    (``materials --db X list``) is not reset by the action's default.
+    """
     p = argparse.ArgumentParser(add_help=False)
-    p.add_argument("--plugins-dir", action="append", default=[], metavar="DIR", help="load every *.py file in DIR as a plugin (repeatable)")
-    p.add_argument("--debug", action="store_true", help="show a traceback on internal errors")
+    unset = {"default": argparse.SUPPRESS} if nested else {}
+    p.add_argument(
+        "--plugins-dir", action="append", metavar="DIR", help="load every *.py file in DIR as a plugin (repeatable)", **(unset or {"default": []})
+    )
+    p.add_argument("--debug", action="store_true", help="show a traceback on internal errors", **unset)
     p.add_argument(
         "--db",
         metavar="DB",
         help="the user store of imported materials (SQLite; the same as SILOCHECK_DB=DB; default ~/.local/share/silocheck/materials.db)",
+        **unset,
     )
     return p
 

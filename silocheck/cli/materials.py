@@ -47,15 +47,15 @@ def add_parser(sub) -> None:
         formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
     )
     msub = p.add_subparsers(dest="materials_command", metavar="ACTION")
-    msub.add_parser("list", parents=[common_options()], help="list every solid in every material source")
-    show = msub.add_parser("show", parents=[common_options()], help="show one solid with its source (NAME or library/NAME)")
+    msub.add_parser("list", parents=[common_options(nested=True)], help="list every solid in every material source")
+    show = msub.add_parser("show", parents=[common_options(nested=True)], help="show one solid with its source (NAME or library/NAME)")
     show.add_argument("name", metavar="NAME")
     show.add_argument("--version", type=int, metavar="N", help="a stored version of an imported material (default: the latest)")
-    template = msub.add_parser("template", parents=[common_options()], help="write an empty lab workbook with instructions")
+    template = msub.add_parser("template", parents=[common_options(nested=True)], help="write an empty lab workbook with instructions")
     template.add_argument("output", metavar="OUT.xlsx")
     imp = msub.add_parser(
         "import",
-        parents=[common_options()],
+        parents=[common_options(nested=True)],
         help="import a lab workbook into the user store",
         description="Read a lab workbook (docs/excel-format.md), reduce it to design properties and keep both, with the file's name and "
         "hash, as a new version of the material. Nothing is written when the workbook is rejected or with --dry-run.",
@@ -70,7 +70,7 @@ def add_parser(sub) -> None:
         help="yield locus model: linear (default) or warren_spring (curved loci, Nedderman (1992) Eq. (6.5.8))",
     )
     imp.add_argument("--note", default="", help="a note kept with this version (e.g. the lab report number)")
-    exp = msub.add_parser("export", parents=[common_options()], help="write one stored version as a reviewable JSON file")
+    exp = msub.add_parser("export", parents=[common_options(nested=True)], help="write one stored version as a reviewable JSON file")
     exp.add_argument("name", metavar="NAME")
     exp.add_argument("--version", type=int, metavar="N", help="the version (default: the latest)")
     exp.add_argument("-o", "--output", metavar="FILE.json", help="write to this file (default: standard output)")
@@ -228,12 +228,13 @@ def _template(args) -> int:
 
 
 def _import(args) -> int:
-    from silocheck.labdata.reduce import reduce_workbook, reduced_to_dict
+    from silocheck.labdata.reduce import reduce_workbook, reduced_to_dict, require_usable
     from silocheck.labdata.store import default_store_path
     from silocheck.labdata.workbook import read_workbook
 
     workbook = read_workbook(Path(args.file))
     reduced = reduce_workbook(workbook, locus_model=args.locus_model)
+    require_usable(reduced, workbook.file_name)
     with _store(create=not args.dry_run) as store:
         outcome = store.import_material(workbook, reduced, dry_run=args.dry_run, **({"note": args.note} if args.note else {}))
     if args.json:

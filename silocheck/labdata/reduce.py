@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from silocheck.errors import DomainError
+from silocheck.errors import DomainError, SilocheckError
 from silocheck.labdata.model import (
     CellRef,
     Compressibility,
@@ -140,7 +140,8 @@ def reduce_locus(test: YieldLocusTest, model: str = "linear") -> LocusResult:
     if n < 2:
         return _failed(
             test,
-            f"{n} shear point{'s' if n != 1 else ''}: a yield locus needs at least 2 ({MIN_SHEAR_POINTS} for a fit with a residual)",
+            f"{n} shear point{'s' if n != 1 else ''} ({describe_rows(_refs(test))}): a yield locus needs at least 2 "
+            f"({MIN_SHEAR_POINTS} for a fit with a residual) below its preshear point",
             model,
             flags,
         )
@@ -399,6 +400,35 @@ def _compressibility(wb: LabWorkbook, top: list[str]) -> Compressibility | None:
 # --- the workbook --------------------------------------------------------------------------
 
 
+class NothingToImport(SilocheckError):
+    """A workbook whose reduction gives no usable design value: nothing is stored."""
+
+
+def require_usable(reduced: ReducedMaterial, file_name: str = "the workbook") -> None:
+    """Raise :class:`NothingToImport` when no locus reduced and no flow-function row was usable.
+
+    A workbook whose every locus failed would be stored as a material with no properties; the
+    reasons of the failed loci say what to correct.
+    """
+    if reduced.design.get("internal_friction_angle") is not None or reduced.design.get("flow_function"):
+        return
+    reasons = [f"locus {r.test!r}: {r.reason}" for r in reduced.loci if r.status != "ok"]
+    raise NothingToImport(
+        f"{file_name}: no yield locus could be reduced and no flow-function row is usable, so nothing was imported"
+        + (f" ({'; '.join(reasons[:3])}{'; ...' if len(reasons) > 3 else ''})" if reasons else "")
+    )
+
+
+def design_locus(loci: Iterable[LocusResult]) -> LocusResult | None:
+    """The locus that gives the design phi, delta and c: the ok instantaneous locus with the lowest sigma_1.
+
+    The outlet region, where the consolidation stress is lowest, governs flow design
+    (silocheck docs/theory/lab_data.md); None when no instantaneous locus was reduced.
+    """
+    inst = [r for r in loci if r.status == "ok" and r.storage_time_h == 0.0 and r.delta is not None]
+    return min(inst, key=lambda r: r.sigma_1) if inst else None
+
+
 def reduce_workbook(wb: LabWorkbook, *, locus_model: str = "linear") -> ReducedMaterial:
     """Reduce every test of a lab workbook and choose the design values.
 
@@ -457,9 +487,8 @@ def reduce_workbook(wb: LabWorkbook, *, locus_model: str = "linear") -> ReducedM
 
     design: dict[str, Any] = {}
     basis: dict[str, str] = {}
-    inst = [r for r in loci if r.status == "ok" and r.storage_time_h == 0.0 and r.delta is not None]
-    if inst:
-        gov = min(inst, key=lambda r: r.sigma_1)
+    gov = design_locus(loci)
+    if gov is not None:
         where = f"locus {gov.test!r} ({describe_rows(gov.refs)}), the ok instantaneous locus with the lowest sigma_1 = {(gov.sigma_1) / 1000:.4g} kPa (the outlet region governs flow design)"
         design["internal_friction_angle"] = gov.phi_lin
         basis["internal_friction_angle"] = f"phi_lin of {where}"
@@ -546,7 +575,9 @@ def reduced_to_dict(r: ReducedMaterial) -> dict:
     Convention: values sit under the public names (``sigma_1``, ``f_c``, ``cohesion``,
     ``effective_friction_angle``, ``internal_friction_angle``, ``wall_friction_angle``,
     ``bulk_density``, ...), in display units: stresses in kPa, angles in deg, densities in
-    kg/m^3, storage times in h. The top-level ``units`` key maps each name to its unit
+    kg/m^3, storage times in h. ``overall`` gives the design values under the same names (sigma_1
+    and f_c of the design locus, :func:`design_locus`; ``wall_friction_angle`` per wall). The
+    top-level ``units`` key maps each name to its unit
     (:data:`DISPLAY_UNITS`). Per wall, ``wall_friction_angle`` is the secant angle at the
     lowest measured wall normal stress ``sigma_w`` (the largest, the outlet region's), and
     ``wall_slope_angle`` the slope phi_w' of the fitted line.
@@ -614,8 +645,20 @@ def reduced_to_dict(r: ReducedMaterial) -> dict:
             design[key] = {label: [[s / 1000.0, f / 1000.0] for s, f in pts] for label, pts in value.items()}
         else:
             design[key] = value
+    gov = design_locus(r.loci)
+    overall = {
+        "design_locus": None if gov is None else gov.test,
+        "sigma_1": None if gov is None else _kpa(gov.sigma_1),
+        "f_c": None if gov is None else _kpa(gov.f_c),
+        "cohesion": design.get("cohesion"),
+        "internal_friction_angle": design.get("internal_friction_angle"),
+        "effective_friction_angle": design.get("effective_friction_angle"),
+        "bulk_density": design.get("bulk_density"),
+        "wall_friction_angle": {w["wall"]: w["wall_friction_angle"] for w in walls},
+    }
     return {
         "units": dict(DISPLAY_UNITS),
+        "overall": overall,
         "loci": loci,
         "flow_functions": flow_functions,
         "walls": walls,
