@@ -245,7 +245,10 @@ class Jenike(Method):
                 if not field.ok:
                     break
                 ff = jenike_flow_factor(field.q_wall, delta, geo.alpha, h.value)
-            sizing = size_outlet_for_storage_times(functions, ff, h, rho_b, G_STANDARD) if functions else None
+            try:
+                sizing = size_outlet_for_storage_times(functions, ff, h, rho_b, G_STANDARD) if functions else None
+            except (NotApplicable, MethodFailed, DomainError):
+                sizing = None  # the outlet step reports why; the wall stress is then the actual outlet's
             gov = sizing.results.get(sizing.governing) if sizing is not None and sizing.governing else None
             if sizing is not None and sizing.arching == "arching_limited" and gov is not None:
                 sigma_1, where = gov.point.sigma_1_crit, "the critical outlet"

@@ -124,7 +124,8 @@ def _show(args) -> int:
     for field in fields:
         print(textwrap.fill(f"  {field}: {prov[field]}", 120, subsequent_indent="      "))
     if entry.library == "lab":
-        _show_tests(entry.id, args.version)
+        base, _, pinned = entry.id.partition("@")
+        _show_tests(base, int(pinned) if pinned else None)
     others = [e.qualified_id for e in db.matches(args.name)[1:]]
     if others:
         print(f"the name also matches (lower priority): {', '.join(others)}")
@@ -148,8 +149,8 @@ def _show_tests(name: str, version: int | None) -> None:
     from silocheck.labdata.reduce import reduced_to_dict
 
     with _store() as store:
-        stored = store.get(name.split("@")[0], version)
-        versions = store.versions(name.split("@")[0])
+        stored = store.get(name, version)
+        versions = store.versions(name)
     print(f"version {stored.version} of {len(versions)}: {stored.file_name} (sha256 {stored.sha256}), imported {stored.imported_at}")
     print(_tests_text(reduced_to_dict(stored.reduced), design=False))
     if len(versions) > 1:

@@ -16,7 +16,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from silocheck.hookspecs import hookimpl
-from silocheck.labdata.reduce import describe_rows
 from silocheck.labdata.store import MaterialStore, StoredVersion, default_store_path
 from silocheck.materials.api import LibraryEntry, WallSurface
 from silocheck.units import G_STANDARD
@@ -37,6 +36,8 @@ def entry_of(v: StoredVersion) -> LibraryEntry:
     ``source`` names the test file, its hash and the version, and ``basis`` the test rows of
     each value, so that every field a scene takes from it is traceable in the report.
     """
+    from silocheck.labdata.reduce import describe_rows  # numpy and the theory only when a stored material is read
+
     d = v.reduced.design
     basis = dict(v.reduced.design_basis)
     values: dict = {}

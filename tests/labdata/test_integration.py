@@ -336,3 +336,14 @@ def test_a_synthetic_workbook_reduces_to_the_exact_answers(tmp_path, units):
     assert [p for pair in reduced.design["flow_function"] for p in pair] == pytest.approx(
         [v for lr in reduced.loci for v in (lr.sigma_1, lr.f_c)], rel=1e-12
     )
+
+
+def test_show_of_a_pinned_name_shows_that_version(tmp_path, workbook, capsys):
+    db = tmp_path / "store.db"
+    assert cli(capsys, "materials", "import", workbook, "--db", db)[0] == 0
+    changed = write_lab_workbook(tmp_path / "coal2.xlsx", {**MATERIAL, "bulk density [kg/m3]": 900}, LOCI)
+    assert cli(capsys, "materials", "import", changed, "--db", db)[0] == 0
+    code, out, _ = cli(capsys, "materials", "show", "test-coal@1", "--db", db)
+    assert code == 0 and "version 1 of 2: coal.xlsx" in out
+    code, out, _ = cli(capsys, "materials", "show", "test coal", "--db", db)
+    assert code == 0 and "version 2 of 2: coal2.xlsx" in out
