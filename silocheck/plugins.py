@@ -489,6 +489,9 @@ class _GuardedSource:
         return self._call(lambda: list(self._source.entries()))
 
     def __getattr__(self, attr: str):
+        if attr == "problems":  # what a source could not read (a list of sentences), if it says
+            problems = getattr(self._source, "problems", [])
+            return [str(p) for p in problems] if isinstance(problems, list | tuple) else []
         if attr != "versioned_entry" or not hasattr(self._source, attr):
             raise AttributeError(attr)
 

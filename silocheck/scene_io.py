@@ -195,6 +195,11 @@ def resolve_material(table: dict[str, Any], db: MaterialDatabase) -> dict[str, A
     defaults, provenance = entry.design_values()
     merged = {**defaults, **table}
     missing = [f for f in ("weight_density", "internal_friction_angle") if f not in merged]
+    if missing and entry.status == "measured":
+        raise SceneError(
+            f"material {toml_repr(entry.qualified_id)} ({entry.reference or entry.source}) gives no "
+            f"{' and no '.join(_MEASURED[m] for m in missing)}: set {' and '.join('material.' + m for m in missing)} in the scene"
+        )
     if missing:
         raise SceneError(
             f"material {toml_repr(entry.qualified_id)} gives typical ranges only ({entry.source}), not design values: "
@@ -208,6 +213,13 @@ def resolve_material(table: dict[str, Any], db: MaterialDatabase) -> dict[str, A
     return merged
 
 
+#: What an imported material lacks when a scene field is missing, in the words of the test data.
+_MEASURED = {
+    "weight_density": "bulk density (none on the Material sheet, the Density sheet or the Flow function sheet)",
+    "internal_friction_angle": "angle of internal friction (no yield locus reduced, and no phi column on the Flow function sheet)",
+}
+
+
 def resolve_wall(table: dict[str, Any], material: dict[str, Any], db: MaterialDatabase) -> dict[str, Any]:
     """Fill a ``[wall]`` table from the wall test of ``wall.surface`` of the scene's material.
 
@@ -215,7 +227,9 @@ def resolve_wall(table: dict[str, Any], material: dict[str, Any], db: MaterialDa
     phi_w' and ``adhesion`` = c_w, so that each method can take the secant angle
     atan(tau_w/sigma_w) at its own wall normal stress (jenike: at the outlet); a negative fitted
     intercept is not an adhesion, so the locus is then taken through the origin at the slope
-    angle. Fields given in the table override, as for the material.
+    angle. The two are one measured locus: a table that gives ``friction_angle`` or ``adhesion``
+    takes neither from the test (the scene's wall is then as given, with adhesion 0 unless
+    given), so that no locus is made that nobody measured.
     """
     surface_name = table["surface"]
     if not isinstance(surface_name, str) or not surface_name.strip():
@@ -228,17 +242,22 @@ def resolve_wall(table: dict[str, Any], material: dict[str, Any], db: MaterialDa
     prov: dict[str, str] = {}
     where = f"wall test {surface.name!r} of {entry.qualified_id} ({entry.reference or entry.source})" + (f", {surface.basis}" if surface.basis else "")
     low, high = surface.normal_stress_range
-    if "friction_angle" not in table:
+    if surface.slope_angle <= 0.0:
+        raise SceneError(
+            f"wall.surface = {surface_name!r}: the wall test {surface.name!r} of {entry.qualified_id} ({surface.basis or 'its rows'}) has a "
+            f"falling or flat fitted locus (slope {surface.slope_angle:.3g} deg), which gives no wall friction angle: check the test, "
+            "or give wall.friction_angle instead of wall.surface"
+        )
+    if "friction_angle" not in table and "adhesion" not in table:  # one measured locus: both or neither
         merged["friction_angle"] = surface.slope_angle
         prov["friction_angle"] = f"{where}: slope angle phi_w' = {surface.slope_angle:.4g} deg of the fitted wall yield locus, sigma_w {low:.3g}-{high:.3g} kPa"
-    if "adhesion" not in table:
         merged["adhesion"] = max(surface.adhesion, 0.0)
         prov["adhesion"] = f"{where}: intercept c_w = {surface.adhesion:.4g} kPa" + (
             " is negative, so the locus is taken through the origin (c_w = 0)" if surface.adhesion < 0 else ""
         )
-    if "normal_stress_range" not in table:
-        merged["normal_stress_range"] = [low, high]
-        prov["normal_stress_range"] = f"{where}: the wall normal stresses measured"
+        if "normal_stress_range" not in table:
+            merged["normal_stress_range"] = [low, high]
+            prov["normal_stress_range"] = f"{where}: the wall normal stresses measured"
     if "name" not in table:
         merged["name"] = surface.name
         prov["name"] = f"{where}"

@@ -31,7 +31,7 @@ from silocheck.theory.jenike import (
     size_outlet_for_storage_times,
     wall_normal_stress_ratio,
 )
-from silocheck.theory.radial import hopper_mass_flow_limit, solve_radial_field
+from silocheck.theory.radial import hopper_mass_flow_limit, mass_flow_limit_closed_form, solve_radial_field
 from silocheck.theory.rathole import rathole_diameter_from_flow_function
 from silocheck.units import G_STANDARD, to_display
 
@@ -237,12 +237,18 @@ class Jenike(Method):
         tan_slope, c_w = math.tan(math.radians(wall.friction_angle)), wall.adhesion
         phi_w = min(wall.friction_angle, delta)
         history: list[float] = []
-        where, sigma_w = "", None
+        where, sigma_w, settled = "", None, True
         for _ in range(OUTLET_FRICTION_ITERATIONS):
             ff = options.flow_factor
             if ff is None:
                 field = ctx.shared.solve(solve_radial_field, delta, phi_w, geo.alpha, geo.shape, "passive", options.rtol)
                 if not field.ok:
+                    if history:  # the field existed at the slope angle but not at the secant angle: beyond the mass-flow limit
+                        settled = False
+                        out.warn(
+                            f"at the secant angle phi_w = {phi_w:.3g} deg the radial field does not exist ({field.reason}): the outlet stress "
+                            f"is that of the last angle with a field, and phi_w = {phi_w:.3g} deg decides the regime"
+                        )
                     break
                 ff = jenike_flow_factor(field.q_wall, delta, geo.alpha, h.value)
             try:
@@ -263,7 +269,7 @@ class Jenike(Method):
                 break
             phi_w = new
         else:
-            phi_w = max(history[-2:])
+            phi_w, settled = max(history[-2:]), False
             out.warn(
                 f"the outlet wall friction angle did not settle within {OUTLET_FRICTION_ITERATIONS} iterations: the larger of the last two, "
                 f"{phi_w:.3g} deg, is used"
@@ -282,6 +288,8 @@ class Jenike(Method):
         )
         if phi_w >= delta:
             note += f" (capped at delta = {delta:g} deg: the solid shears just inside the wall)"
+        if not settled:
+            note += " (not a fixed point: see the warnings)"
         out.value("wall_friction_basis", note)
         low_high = wall.normal_stress_range
         if low_high is not None and not low_high[0] <= sigma_w <= low_high[1]:
@@ -294,6 +302,14 @@ class Jenike(Method):
     # -- regime and flow factor ----------------------------------------------------------------
     def _regime(self, ctx: MethodContext, delta: float, phi_w: float, alpha: float, shape: str) -> str:
         out, options = ctx.out, ctx.options
+        if options.mass_flow_limit is None and shape == "conical" and phi_w >= delta:
+            # the wall is a characteristic, so the radial field has no solution; the closed form says whether mass flow is possible
+            try:
+                mass_flow_limit_closed_form(delta, phi_w)
+            except NotApplicable as exc:
+                out.value("flow_regime", "core")
+                out.warn(f"flow regime taken as core flow: the wall is as rough as the flowing solid (phi_w = delta = {delta:g} deg): {exc}")
+                return "core"
         if options.mass_flow_limit is not None:
             limit_value, source = options.mass_flow_limit, "given in [options.jenike]"
             out.warn(f"mass-flow limit {limit_value:g} deg given in [options.jenike] (e.g. read from Jenike's charts); not computed")

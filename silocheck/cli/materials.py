@@ -8,6 +8,8 @@
 
 from __future__ import annotations
 
+import argparse
+import dataclasses
 import json
 import sys
 import textwrap
@@ -44,15 +46,15 @@ def add_parser(sub) -> None:
         parents=[common_options()],
         help="the material library and imported test data: list | show | template | import | export",
         description=HELP,
-        formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     msub = p.add_subparsers(dest="materials_command", metavar="ACTION")
     msub.add_parser("list", parents=[common_options(nested=True)], help="list every solid in every material source")
     show = msub.add_parser("show", parents=[common_options(nested=True)], help="show one solid with its source (NAME or library/NAME)")
-    show.add_argument("name", metavar="NAME")
-    show.add_argument("--version", type=int, metavar="N", help="a stored version of an imported material (default: the latest)")
+    show.add_argument("name", metavar="NAME", help="a library entry ('wheat', 'en1991-4/wheat') or an imported material ('coal', 'coal@2')")
+    show.add_argument("--version", type=_positive_int, metavar="N", help="a stored version of an imported material (default: the latest)")
     template = msub.add_parser("template", parents=[common_options(nested=True)], help="write an empty lab workbook with instructions")
-    template.add_argument("output", metavar="OUT.xlsx")
+    template.add_argument("output", metavar="OUT.xlsx", help="the workbook to write (.xlsx)")
     imp = msub.add_parser(
         "import",
         parents=[common_options(nested=True)],
@@ -60,7 +62,7 @@ def add_parser(sub) -> None:
         description="Read a lab workbook (docs/excel-format.md), reduce it to design properties and keep both, with the file's name and "
         "hash, as a new version of the material. Nothing is written when the workbook is rejected or with --dry-run.",
     )
-    imp.add_argument("file", metavar="FILE.xlsx")
+    imp.add_argument("file", metavar="FILE.xlsx", help="the lab workbook (.xlsx; layout in docs/excel-format.md)")
     imp.add_argument("--json", action="store_true", help="print the reduced properties as JSON (per locus and overall)")
     imp.add_argument("--dry-run", action="store_true", help="read and reduce, print what would be stored, write nothing")
     imp.add_argument(
@@ -71,10 +73,20 @@ def add_parser(sub) -> None:
     )
     imp.add_argument("--note", default="", help="a note kept with this version (e.g. the lab report number)")
     exp = msub.add_parser("export", parents=[common_options(nested=True)], help="write one stored version as a reviewable JSON file")
-    exp.add_argument("name", metavar="NAME")
-    exp.add_argument("--version", type=int, metavar="N", help="the version (default: the latest)")
+    exp.add_argument("name", metavar="NAME", help="an imported material ('coal', or 'coal@2' for version 2)")
+    exp.add_argument("--version", type=_positive_int, metavar="N", help="the version (default: the latest)")
     exp.add_argument("-o", "--output", metavar="FILE.json", help="write to this file (default: standard output)")
     p.set_defaults(main=main)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"--version {text!r} must be a version number 1, 2, ...")
+    return value
 
 
 def main(args) -> int:
@@ -98,6 +110,8 @@ def _list(args) -> int:
             print("  (none)")
         for e in entries:
             print(f"  {e.qualified_id:34} {e.title:24} {e.status}")
+        for problem in getattr(src, "problems", []):
+            print(f"  left out: {problem}")
     return EXIT_OK
 
 
@@ -229,7 +243,7 @@ def _template(args) -> int:
 
 
 def _import(args) -> int:
-    from silocheck.labdata.reduce import reduce_workbook, reduced_to_dict, require_usable
+    from silocheck.labdata.reduce import NothingToImport, reduce_workbook, reduced_to_dict, require_usable
     from silocheck.labdata.store import default_store_path
     from silocheck.labdata.workbook import read_workbook
 
@@ -238,6 +252,18 @@ def _import(args) -> int:
     require_usable(reduced, workbook.file_name)
     with _store(create=not args.dry_run) as store:
         outcome = store.import_material(workbook, reduced, dry_run=args.dry_run, **({"note": args.note} if args.note else {}))
+        if outcome.status == "already imported":  # show what is stored, and refuse what would silently not be
+            stored = store.get(outcome.slug, outcome.version, with_workbook=False)
+            models = {lr.model for lr in stored.reduced.loci}
+            if models and args.locus_model not in models:
+                raise NothingToImport(
+                    f"{workbook.file_name} is already imported as version {outcome.version} with the {'/'.join(sorted(models))} locus model; "
+                    f"its reduction with {args.locus_model} was not stored (the store keeps one reduction per file: "
+                    "change the file, e.g. add a note row on the Material sheet, to import it as a new version)"
+                )
+            reduced = stored.reduced
+            if args.note and args.note != stored.note:
+                outcome = dataclasses.replace(outcome, message=f"{outcome.message}; the note {args.note!r} was not stored")
     if args.json:
         doc = {
             "name": workbook.name,
@@ -261,8 +287,13 @@ def _import(args) -> int:
 def _export(args) -> int:
     from silocheck.labdata.store import export_version
 
+    name, version = args.name, args.version
+    base, at, pinned = name.rpartition("@")
+    if at and pinned.strip().isdigit() and version is None:  # 'coal@2', as a scene names it
+        name, version = base, int(pinned)
+    name = name.split("/", 1)[1] if name.lower().startswith("lab/") else name
     with _store() as store:
-        stored = store.get(args.name, args.version)
+        stored = store.get(name, version)
     text = json.dumps(export_version(stored), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
     if args.output:
         path = output_path(args.output, (".json",), "--output")

@@ -14,6 +14,7 @@ display units. The equations are in :mod:`silocheck.theory.shear_cell`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import defaultdict
 from collections.abc import Iterable
@@ -271,22 +272,21 @@ def _reduce_warren_spring(test: YieldLocusTest, sigma: np.ndarray, tau: np.ndarr
             f"{len(off)} point(s) off the locus by more than {100 * OFF_LOCUS_FRACTION:g} % of tau_E ({(limit) / 1000:.4g} kPa): "
             + "; ".join(f"{p.ref} residual {(r) / 1000:+.4g} kPa" for p, r in off)
         )
-    slope = sc.warren_spring_slope_angle(sigma_E, ws.C, ws.T, ws.n)
-    c_e = sc.curved_locus_effective_cohesion(sigma_E, tau_E, slope)
+    try:
+        sigma_t = sc.warren_spring_tangent_point(sigma_E, tau_E, ws.C, ws.T, ws.n)
+    except DomainError as exc:
+        return _failed(test, f"no steady-state circle: {exc}", model, flags, fit=fit)
+    slope = sc.warren_spring_slope_angle(sigma_t, ws.C, ws.T, ws.n)
+    c_t = sc.warren_spring_shear_stress(sigma_t, ws.C, ws.T, ws.n) - sigma_t * math.tan(math.radians(slope))
     flags.append(
-        f"Warren Spring locus C = {(ws.C) / 1000:.4g} kPa, T = {(ws.T) / 1000:.4g} kPa, n = {ws.n:.4g}: phi_lin and cohesion are the local slope "
-        f"at E and c_e = tau_E - sigma_E tan(slope) (Nedderman (1992), Eq. (6.5.9))"
+        f"Warren Spring locus C = {(ws.C) / 1000:.4g} kPa, T = {(ws.T) / 1000:.4g} kPa, n = {ws.n:.4g}: the steady-state circle touches it at "
+        f"sigma = {sigma_t / 1000:.4g} kPa, where its slope is phi_lin = {slope:.4g} deg; cohesion is C, the locus at sigma = 0, and f_c the "
+        "circle through the origin tangent to the curve"
     )
-    if c_e < 0.0:
-        return _failed(
-            test,
-            f"the line through E with the local slope {slope:.4g} deg has c_e = {(c_e) / 1000:.4g} kPa < 0",
-            model,
-            flags,
-            fit=fit,
-            phi_lin=slope,
-        )
-    return _finish(test, c_e, slope, fit, model, flags, lambda: sc.warren_spring_unconfined_yield_strength(ws.C, ws.T, ws.n))
+    if c_t < 0.0:
+        return _failed(test, f"the tangent of the locus at the steady-state circle has a negative intercept ({c_t / 1000:.4g} kPa)", model, flags, fit=fit)
+    result = _finish(test, c_t, slope, fit, model, flags, lambda: sc.warren_spring_unconfined_yield_strength(ws.C, ws.T, ws.n))
+    return dataclasses.replace(result, cohesion=ws.C) if result.status == "ok" else result
 
 
 # --- flow functions, walls, density ----------------------------------------------------------

@@ -12,11 +12,11 @@ Each material gives the entry of its latest version under ``lab/<name>``; ``lab/
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from silocheck.hookspecs import hookimpl
-from silocheck.labdata.store import MaterialStore, StoredVersion, default_store_path
+from silocheck.labdata.store import MaterialStore, StoredVersion, StoreError, default_store_path
 from silocheck.materials.api import LibraryEntry, WallSurface
 from silocheck.units import G_STANDARD
 
@@ -87,6 +87,7 @@ class UserStore:
     path: Path | None = None  #: None: the default store, looked up when the entries are read
     priority: int = PRIORITY
     name: str = LIBRARY
+    problems: list[str] = field(default_factory=list)  #: stored materials that could not be read, with why
 
     @property
     def description(self) -> str:
@@ -97,14 +98,26 @@ class UserStore:
         return self.path if self.path is not None else default_store_path()
 
     def entries(self) -> list[LibraryEntry]:
-        """The latest version of every stored material (none when the store does not exist)."""
+        """The latest version of every stored material (none when the store does not exist).
+
+        Only the latest version's reduction is read, not the raw rows. A material whose stored
+        data cannot be read is left out and named in :attr:`problems`, so that one damaged
+        record does not stop every scene on the machine; naming it in a scene is then an error
+        that says why.
+        """
+        out, self.problems = [], []
         with MaterialStore(self.store_path) as store:
-            return [entry_of(store.get(s.name)) for s in store.materials()]
+            for summary in store.materials():
+                try:
+                    out.append(entry_of(store.get(summary.slug, with_workbook=False)))
+                except StoreError as exc:
+                    self.problems.append(str(exc))
+        return out
 
     def versioned_entry(self, name: str, version: int) -> LibraryEntry:
         """The entry of one version (``coal@2``); MaterialNotFound names the versions stored."""
         with MaterialStore(self.store_path) as store:
-            entry = entry_of(store.get(name, version))
+            entry = entry_of(store.get(name, version, with_workbook=False))
         return entry.model_copy(update={"id": f"{entry.id}@{version}"})
 
 

@@ -228,7 +228,7 @@ class StoredVersion:
     file_name: str
     sha256: str
     imported_at: str  #: ISO 8601 UTC, e.g. "2026-12-18T11:40:00Z"
-    workbook: LabWorkbook
+    workbook: LabWorkbook | None  #: None when read with ``get(..., with_workbook=False)``
     reduced: ReducedMaterial
     note: str = ""
 
@@ -374,6 +374,11 @@ class MaterialStore:
         slug = _slug(name)
         if not slug:
             raise StoreError(f"cannot store material {workbook.name!r} in {self.path} (its name has no letters or digits)")
+        if "@" in name or "/" in name:
+            raise StoreError(
+                f"cannot store material {name!r}: a material name may not contain '@' or '/', which scenes use for versions "
+                "('coal@2') and libraries ('lab/coal'); rename it on the Material sheet"
+            )
         try:
             workbook_json = _dumps(workbook)
             reduced_json = _dumps(reduced)
@@ -424,6 +429,12 @@ class MaterialStore:
             if conn is None
             else conn.execute("SELECT version, sha256, imported_at FROM versions WHERE slug = ? ORDER BY version", (slug,)).fetchall()
         )
+        held = None if conn is None else conn.execute("SELECT name FROM materials WHERE slug = ?", (slug,)).fetchone()
+        if held is not None and held[0] != name:
+            raise StoreError(
+                f"the workbook names the material {name!r}, but the store {self.path} holds {held[0]!r} under the same key {slug!r}: "
+                f"use exactly {held[0]!r} on the Material sheet to add a version of it, or a distinct name for another material"
+            )
         shown = f"{name!r}" + (f" from {file_name}" if file_name else "")
         for version, sha, imported_at in rows:
             if sha == sha256:
@@ -473,17 +484,27 @@ class MaterialStore:
         )
         return [self._version(row) for row in rows]
 
-    def get(self, name: str, version: int | None = None) -> StoredVersion:
-        """One version of the material ``name`` (the latest when ``version`` is None); :class:`MaterialNotFound` names what exists."""
-        stored = self.versions(name)
-        if version is None:
-            return stored[-1]
-        for v in stored:
-            if v.version == version:
-                return v
-        raise MaterialNotFound(
-            f"material {stored[-1].name!r} has no version {version} in the user store {self.path} (versions: {', '.join(str(v.version) for v in stored)})"
+    def get(self, name: str, version: int | None = None, *, with_workbook: bool = True) -> StoredVersion:
+        """One version of the material ``name`` (the latest when ``version`` is None); :class:`MaterialNotFound` names what exists.
+
+        Only that version is read. ``with_workbook=False`` leaves the raw rows undecoded
+        (``workbook`` is None): what a material lookup needs, at a fraction of the cost.
+        """
+        slug = self._resolve(name)
+        numbers = [r[0] for r in self._read("SELECT version FROM versions WHERE slug = ? ORDER BY version", (slug,))]
+        wanted = numbers[-1] if version is None else version
+        if wanted not in numbers:
+            shown = self._read("SELECT name FROM materials WHERE slug = ?", (slug,))[0][0]
+            raise MaterialNotFound(
+                f"material {shown!r} has no version {version} in the user store {self.path} (versions: {', '.join(str(n) for n in numbers)})"
+            )
+        (row,) = self._read(
+            "SELECT m.name, v.slug, v.version, v.file_name, v.sha256, v.imported_at, "
+            + ("v.workbook_json" if with_workbook else "NULL")
+            + ", v.reduced_json, v.note FROM versions v JOIN materials m ON m.slug = v.slug WHERE v.slug = ? AND v.version = ?",
+            (slug, wanted),
         )
+        return self._version(row)
 
     def _resolve(self, name: str) -> str:
         slug = _slug(name)
@@ -501,7 +522,7 @@ class MaterialStore:
     def _version(self, row: tuple[Any, ...]) -> StoredVersion:
         name, slug, version, file_name, sha256, imported_at, workbook_json, reduced_json, note = row
         try:
-            workbook = workbook_from_json(json.loads(workbook_json))
+            workbook = None if workbook_json is None else workbook_from_json(json.loads(workbook_json))
             reduced = reduced_from_json(json.loads(reduced_json))
         except (ValueError, TypeError, KeyError) as exc:
             raise StoreError(f"version {version} of {name!r} in {self.path} cannot be read ({exc})") from exc

@@ -16,6 +16,7 @@ expected. The tables that drive the reader (:data:`UNITS`, :data:`UNIT_SPELLINGS
 from __future__ import annotations
 
 import datetime as dt
+import difflib
 import hashlib
 import math
 import re
@@ -336,16 +337,32 @@ _MATERIAL_LOOKUP = {_norm(s): key for key, (_, syns, _) in MATERIAL_KEYS.items()
 # --------------------------------------------------------------------------------------------
 
 _TEXT_NUMBER = re.compile(r"^[-+]?(?:\d+(?:[.,]\d*)?|[.,]\d+)(?:[eE][-+]?\d+)?$")
+#: Most data rows a sheet may hold (a shear tester's export has a few hundred).
+MAX_ROWS = 20_000
+#: Text such as '1,250': a decimal comma or a thousands separator; refused as ambiguous.
+_THOUSANDS = re.compile(r"^[+-]?\d{1,3},\d{3}$")
 _EXCEL_ERRORS = ("#DIV/0!", "#N/A", "#NAME?", "#NULL!", "#NUM!", "#REF!", "#VALUE!", "#SPILL!", "#CALC!")
 
 
 class _Sheet:
     """A worksheet read twice: with cached values, and with formulas (to tell a formula from an empty cell)."""
 
-    def __init__(self, values_ws: Any, formulas_ws: Any) -> None:
+    def __init__(self, values_ws: Any, formulas_ws: Any, path: Path | None = None) -> None:
         self.ws = values_ws
         self.fws = formulas_ws
         self.title: str = values_ws.title
+        self.path = path
+        self._blank: set[str] | None = None
+
+    def blank_formulas(self) -> set[str]:
+        """Cells (``'A8'``) of formulas whose saved value is empty text, e.g. ``=IF(B5="","",B5)``: empty cells, not missing values.
+
+        openpyxl reads both a missing and an empty saved value as None, so the sheet's XML is
+        read for its ``<v>`` elements, once, and only when a formula cell is empty.
+        """
+        if self._blank is None:
+            self._blank = _blank_formula_cells(self.path, self.title) if self.path is not None else set()
+        return self._blank
 
     def ref(self, row: int, column: int | str = "") -> CellRef:
         from openpyxl.utils import get_column_letter
@@ -364,7 +381,7 @@ class _Sheet:
                 f.data_type == "f"
                 or (isinstance(f.value, str) and f.value.startswith("="))
                 or type(f.value).__name__ in ("ArrayFormula", "DataTableFormula")
-            ):
+            ) and f.coordinate not in self.blank_formulas():
                 raise WorkbookError(
                     f"{self.ref(row, column)} holds a formula with no saved value: open and save the workbook in Excel/LibreOffice so the values are stored"
                 )
@@ -382,6 +399,11 @@ def _number(sheet: _Sheet, row: int, column: int, raw: Any, unit: str) -> float:
         raise WorkbookError(f"{ref} holds a date or time ({raw}): expected a number in {unit}")
     elif isinstance(raw, str) and raw.strip() in _EXCEL_ERRORS:
         raise WorkbookError(f"{ref} holds the error value {raw.strip()}: expected a number in {unit}")
+    elif isinstance(raw, str) and _THOUSANDS.match(raw.strip()):
+        raise WorkbookError(
+            f"{ref} holds the text {raw.strip()!r}, which could be {raw.strip().replace(',', '.')} (decimal comma) or "
+            f"{raw.strip().replace(',', '')} (thousands separator): expected a number in {unit}, entered as a number"
+        )
     elif isinstance(raw, str) and _TEXT_NUMBER.match(raw.strip()):
         value = float(raw.strip().replace(",", "."))
     else:
@@ -402,6 +424,14 @@ def _check_range(
         raise WorkbookError(f"{ref}: {what} = {shown} is out of range: expected a value {lower}{upper} {unit}")
     if maximum is not None and value * factor > maximum:
         raise WorkbookError(f"{ref}: {what} = {shown} is out of range: expected a value <= {maximum / factor:g} {unit}")
+
+
+def _text_cell(ref: CellRef, raw: Any, what: str) -> str:
+    """A text cell (a name), refusing Excel's error values such as #N/A."""
+    text = _text(raw)
+    if text in _EXCEL_ERRORS:
+        raise WorkbookError(f"{ref} holds the error value {text}: expected a text for '{what}'")
+    return text
 
 
 def _text(raw: Any) -> str:
@@ -454,6 +484,7 @@ def _bind_headers(sheet: _Sheet, spec: str) -> tuple[int, dict[str, _Bound]]:
     lookup = _LOOKUPS[spec]
     bound: dict[str, _Bound] = {}
     found: list[str] = []
+    unknown: list[tuple[int, str, str]] = []
     for index in range(1, (sheet.ws.max_column or 0) + 1):
         raw = sheet.value(header, index)
         if raw is None:
@@ -463,6 +494,8 @@ def _bind_headers(sheet: _Sheet, spec: str) -> tuple[int, dict[str, _Bound]]:
         label, unit = split_header(text)
         col = lookup.get(_norm(label)) or lookup.get(_norm(text))
         if col is None:
+            if unit:  # a header with a unit is data: a misspelt 'storage time [h]' must not be dropped silently
+                unknown.append((index, text, label))
             continue  # a column silocheck does not read (notes, operator, ...)
         ref = sheet.ref(header, index)
         if col.key in bound:
@@ -490,6 +523,13 @@ def _bind_headers(sheet: _Sheet, spec: str) -> tuple[int, dict[str, _Bound]]:
             f"sheet {sheet.title!r}, row {header}: the column{'s' if len(missing) > 1 else ''} {', '.join(repr(m) for m in missing)} "
             f"{'are' if len(missing) > 1 else 'is'} missing: found {', '.join(found) or 'no headers'}, expected {expected}"
         )
+    for index, text, label in unknown:
+        close = difflib.get_close_matches(_norm(label), list(lookup), n=1, cutoff=0.5)
+        hint = f"; did you mean '{lookup[close[0]].header}'?" if close else ""
+        raise WorkbookError(
+            f"{sheet.ref(header, index)}: header {text!r} is not a column of sheet {sheet.title!r}{hint} "
+            f"(expected {expected}; a column of notes has no unit and is not read)"
+        )
     return header, bound
 
 
@@ -502,6 +542,11 @@ def _rows(sheet: _Sheet, spec: str) -> list[tuple[int, dict[str, Any], dict[str,
     by the caller.
     """
     header, bound = _bind_headers(sheet, spec)
+    if (sheet.ws.max_row or 0) - header > MAX_ROWS:
+        raise WorkbookError(
+            f"sheet {sheet.title!r} has {(sheet.ws.max_row or 0) - header} rows below its header: expected at most {MAX_ROWS:,} "
+            "(a shear tester's results are a few hundred rows; delete unused rows or formatting below the data)"
+        )
     per_test = {"preshear_sigma", "preshear_tau", "storage_time"} if spec == "Yield loci" else set()
     out = []
     for row in range(header + 1, (sheet.ws.max_row or header) + 1):
@@ -519,7 +564,7 @@ def _rows(sheet: _Sheet, spec: str) -> list[tuple[int, dict[str, Any], dict[str,
                     )
                 continue
             if b.col.kind == "text":
-                values[b.col.key] = _text(v)
+                values[b.col.key] = _text_cell(sheet.ref(row, b.index), v, b.col.header)
                 continue
             number = _number(sheet, row, b.index, v, b.unit)
             _check_range(sheet.ref(row, b.index), b.col.header, number, b.unit, b.factor, b.col.minimum, b.col.strict, b.col.maximum)
@@ -562,7 +607,7 @@ def _read_material(sheet: _Sheet) -> dict[str, Any]:
                 raise WorkbookError(f"{sheet.ref(row, 'B')} is empty: expected the material's name")
             continue
         if kind == "text":
-            props[key] = _text(value) + (f" {unit or unit_c}" if key not in MATERIAL_KEYS and (unit or unit_c) else "")
+            props[key] = _text_cell(sheet.ref(row, "B"), value, key_text) + (f" {unit or unit_c}" if key not in MATERIAL_KEYS and (unit or unit_c) else "")
         elif kind == "date":
             props[key] = _date(sheet, row, value)
         else:
@@ -581,6 +626,8 @@ def _read_material(sheet: _Sheet) -> dict[str, Any]:
                 where = sheet.ref(row, "A" if unit else "C")
                 raise WorkbookError(f"{where}: the unit {given!r} of {key_text!r} is not known for {_NOUN[kind]}: expected one of {units}")
             number = _number(sheet, row, 2, value, canonical)
+            if kind == "percent" and "%" in (sheet.ws.cell(row=row, column=2).number_format or "") and isinstance(value, int | float):
+                number *= 100.0  # a cell formatted as a percentage stores 8.5 % as 0.085
             lo, strict, hi = _MATERIAL_RANGES[key]
             _check_range(sheet.ref(row, "B"), label, number, canonical, UNITS[kind][canonical], lo, strict, hi)
             props[key] = number * UNITS[kind][canonical]
@@ -686,6 +733,36 @@ _READERS = {"Yield loci": _read_loci, "Wall friction": _read_walls, "Density": _
 _XLSX_SUFFIXES = (".xlsx", ".xlsm", ".xltx", ".xltm")
 
 
+def _blank_formula_cells(path: Path, title: str) -> set[str]:
+    """The formula cells of sheet ``title`` whose saved value is an empty text (read from the xlsx XML)."""
+    import posixpath
+    import zipfile
+    from xml.etree import ElementTree
+
+    main = "{http://schemas.openxmlformats.org/spreadsheetml/2006/main}"
+    rel = "{http://schemas.openxmlformats.org/officeDocument/2006/relationships}"
+    try:
+        with zipfile.ZipFile(path) as z:
+            book = ElementTree.fromstring(z.read("xl/workbook.xml"))
+            rels = ElementTree.fromstring(z.read("xl/_rels/workbook.xml.rels"))
+            target = {r.get("Id"): r.get("Target") for r in rels}
+            sheet_id = next((sh.get(f"{rel}id") for sh in book.iter(f"{main}sheet") if sh.get("name") == title), None)
+            if sheet_id is None or sheet_id not in target:
+                return set()
+            part = target[sheet_id].lstrip("/")
+            part = part if part.startswith("xl/") else posixpath.normpath(posixpath.join("xl", part))
+            cells = set()
+            for c in ElementTree.fromstring(z.read(part)).iter(f"{main}c"):
+                v = c.find(f"{main}v")
+                # a saved text result (t="str"), empty: Excel's blank-if-empty formulas; a formula never
+                # calculated (written by a script) has no t="str" and keeps its error
+                if c.find(f"{main}f") is not None and c.get("t") == "str" and v is not None and not (v.text or "").strip():
+                    cells.add(c.get("r"))
+            return cells
+    except (OSError, KeyError, zipfile.BadZipFile, ElementTree.ParseError):
+        return set()
+
+
 def _load(path: Path) -> tuple[Any, Any]:
     """The workbook with cached values, and again with its formulas."""
     import openpyxl
@@ -730,13 +807,20 @@ def read_workbook(path: str | Path) -> LabWorkbook:
     except OSError as exc:
         raise WorkbookError(f"file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
     values, formulas = _load(path)
-    by_norm = {_norm(ws.title): ws.title for ws in values.worksheets}
+    by_norm: dict[str, str] = {}
+    for ws in values.worksheets:
+        other = by_norm.setdefault(_norm(ws.title), ws.title)
+        if other != ws.title:
+            raise WorkbookError(
+                f"workbook {path.name!r} has two sheets {other!r} and {ws.title!r} that both read as the same sheet: "
+                "expected one of them (merge the rows, or rename the other sheet)"
+            )
     expected = "'Material' and 'Yield loci' or 'Flow function' (optional: 'Wall friction', 'Density')"
     found = ", ".join(repr(ws.title) for ws in values.worksheets)
 
     def sheet(name: str) -> _Sheet | None:
         title = by_norm.get(_norm(name))
-        return None if title is None else _Sheet(values[title], formulas[title])
+        return None if title is None else _Sheet(values[title], formulas[title], path)
 
     material = sheet("Material")
     if material is None:

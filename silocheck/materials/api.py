@@ -117,9 +117,9 @@ class LibraryEntry(BaseModel):
             if isinstance(self.weight_density, tuple):
                 fields["weight_density"] = self.weight_density[1]
                 prov["weight_density"] = f"{where}: upper value gamma_u = {self.weight_density[1]:g} kN/m^3 of [{self.weight_density[0]:g}, {self.weight_density[1]:g}]"
-            elif self.weight_density is not None:
-                fields["weight_density"] = self.weight_density
-                prov["weight_density"] = f"{where}: gamma = {self.weight_density:g} kN/m^3"
+        if isinstance(self.weight_density, float):  # a single value is a design value whatever the entry says of phi
+            fields["weight_density"] = self.weight_density
+            prov["weight_density"] = f"{where}: gamma = {self.weight_density:g} kN/m^3"
         for name, unit in (("effective_friction_angle", "deg"), ("cohesion", "kPa"), ("angle_of_repose", "deg"), ("flow_function", "kPa")):
             value = getattr(self, name)
             if value is not None:
@@ -135,9 +135,17 @@ class LibraryEntry(BaseModel):
 
     def wall_surface(self, name: str, field: str = "wall.surface") -> WallSurface:
         """The measured wall locus of a surface (case, spacing and punctuation ignored), or an error naming those measured."""
-        for surface in (self.wall_surfaces or {}).values():
-            if _slug(surface.name) == _slug(name):
-                return surface
+        surfaces = list((self.wall_surfaces or {}).values())
+        exact = [s for s in surfaces if s.name == name.strip()]
+        if exact:
+            return exact[0]
+        alike = [s for s in surfaces if _slug(s.name) == _slug(name)]
+        if len(alike) == 1:
+            return alike[0]
+        if alike:
+            raise MaterialNotFound(
+                f"{field} = {name!r} could mean any of the wall tests {', '.join(repr(s.name) for s in alike)} of {self.qualified_id!r}: give one exactly"
+            )
         known = ", ".join(repr(s.name) for s in (self.wall_surfaces or {}).values())
         raise MaterialNotFound(
             f"{field} = {name!r}: material {self.qualified_id!r} has no wall test on that surface"
@@ -217,6 +225,9 @@ class MaterialDatabase:
         ids = sorted({e.id for e in self.entries()} | {e.qualified_id for e in self.entries()})
         close = difflib.get_close_matches(name.lower(), ids, n=3, cutoff=0.6)
         hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else "; run 'silocheck materials list' to see the library"
+        unread = [p for src in self.sources for p in getattr(src, "problems", [])]
+        if unread:
+            hint += f" (left out as unreadable: {unread[0]}" + (f", and {len(unread) - 1} more" if len(unread) > 1 else "") + ")"
         raise MaterialNotFound(f"{field} = {name!r} is not in the material library{hint}")
 
     def plausibility_warnings(self, entry_id: str, weight_density_kn: float, phi: float) -> list[str]:

@@ -499,6 +499,68 @@ def curved_locus_effective_cohesion(sigma_E: float, tau_E: float, slope: float) 
     return tau_E - sigma_E * math.tan(math.radians(slope))
 
 
+def warren_spring_tangent_point(sigma_E: float, tau_E: float, C: float, T: float, n: float) -> float:
+    """Normal stress sigma_t where the steady-state circle through E touches a Warren Spring locus [Pa].
+
+    silocheck docs/theory/lab_data.md#warren-spring-locus; Nedderman (1992), Eq. (6.5.8).
+
+    A circle tangent to the curve tau(sigma) at sigma_t has its centre at p = sigma_t + tau tau'
+    and radius R = tau sqrt(1 + tau'^2); it passes through E when
+    g(sigma_t) = (sigma_E - p)^2 + tau_E^2 - R^2 = 0. At sigma_t = sigma_E,
+    g = tau_E^2 - tau(sigma_E)^2 <= 0 for E on or below the curve, and g > 0 further left, so
+    the root with sigma_t <= sigma_E is bracketed (for n = 1, a straight locus, it is the
+    smaller-p root of the linear construction). The circle is then the one of the tangent line
+    at sigma_t, c_t = tau(sigma_t) - sigma_t tan(psi_t) with slope psi_t.
+
+    Parameters
+    ----------
+    sigma_E, tau_E : float
+        Preshear point [Pa], sigma_E > 0, on or below the locus.
+    C, T, n : float
+        Warren Spring parameters [Pa, Pa, -].
+
+    Returns
+    -------
+    float
+        sigma_t [Pa], -T < sigma_t <= sigma_E.
+
+    A straight locus (n = 1: c = C, tan phi = C/T) gives the tangent point of the linear
+    construction, p - R sin(phi) of :func:`steady_state_circle`:
+
+    >>> t = math.tan(math.radians(30.0))
+    >>> circle = steady_state_circle(5000.0, 3300.0, 500.0, 30.0)
+    >>> linear = circle.p - circle.R * math.sin(math.radians(30.0))
+    >>> abs(warren_spring_tangent_point(5000.0, 3300.0, 500.0, 500.0 / t, 1.0) - linear) < 1e-6
+    True
+    """
+    from scipy.optimize import brentq
+
+    positive("sigma_E", sigma_E, "Pa")
+
+    def g(sigma_t: float) -> float:
+        tau = warren_spring_shear_stress(sigma_t, C, T, n)
+        slope = math.tan(math.radians(warren_spring_slope_angle(sigma_t, C, T, n)))
+        p = sigma_t + tau * slope
+        return (sigma_E - p) ** 2 + tau_E**2 - tau**2 * (1.0 + slope**2)
+
+    high = g(sigma_E)
+    if high > DISCRIMINANT_ROUNDING * sigma_E**2:
+        excess = tau_E - warren_spring_shear_stress(sigma_E, C, T, n)
+        raise PreshearAboveLocus(f"E = ({sigma_E:g}, {tau_E:g}) Pa lies {excess:.4g} Pa above the Warren Spring locus", excess)
+    if high >= 0.0:
+        return sigma_E  # E on the curve: the circle touches it at E (Jenike's idealisation)
+    low = sigma_E
+    for _ in range(200):  # step left towards -T until g changes sign
+        low = max(low - max(sigma_E, T), -T * (1.0 - 1e-9))
+        if g(low) > 0.0:
+            return brentq(g, low, sigma_E, xtol=1e-12 * sigma_E, rtol=1e-14)
+        if low <= -T * (1.0 - 1e-9):
+            break
+    raise DomainError(
+        f"no steady-state circle through E = ({sigma_E:g}, {tau_E:g}) Pa touches the Warren Spring locus C = {C:g} Pa, T = {T:g} Pa, n = {n:g}"
+    )
+
+
 def warren_spring_fit(sigma: Sequence[float], tau: Sequence[float]) -> WarrenSpringFit:
     """Least-squares Warren Spring locus (tau/C)^n = (sigma + T)/T with 1 <= n <= 2.
 

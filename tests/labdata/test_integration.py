@@ -245,8 +245,9 @@ def test_scene_fields_override_the_store_and_say_so(tmp_path, workbook, capsys, 
     )
     assert scene.material.cohesion == 0.0 and "cohesion" not in scene.material.provenance
     assert "effective_friction_angle" in scene.material.provenance
-    assert scene.wall.friction_angle == 25.0 and "friction_angle" not in scene.wall.provenance
-    assert "adhesion" in scene.wall.provenance
+    # the wall test is one measured locus: a scene that gives phi_w takes neither phi_w' nor c_w from it
+    assert scene.wall.friction_angle == 25.0 and scene.wall.adhesion == 0.0
+    assert "friction_angle" not in scene.wall.provenance and "adhesion" not in scene.wall.provenance
 
 
 def test_an_unknown_wall_surface_names_the_ones_measured(tmp_path, workbook, capsys, monkeypatch):
@@ -347,3 +348,80 @@ def test_show_of_a_pinned_name_shows_that_version(tmp_path, workbook, capsys):
     assert code == 0 and "version 1 of 2: coal.xlsx" in out
     code, out, _ = cli(capsys, "materials", "show", "test coal", "--db", db)
     assert code == 0 and "version 2 of 2: coal2.xlsx" in out
+
+
+# --- found in review ---------------------------------------------------------------------------
+
+
+def test_a_name_that_differs_only_in_case_is_refused_not_made_a_version(tmp_path, workbook, capsys):
+    db = tmp_path / "store.db"
+    assert cli(capsys, "materials", "import", workbook, "--db", db)[0] == 0
+    other = write_lab_workbook(tmp_path / "other.xlsx", {**MATERIAL, "name": "TEST COAL"}, LOCI)
+    code, out, err = cli(capsys, "materials", "import", other, "--db", db)
+    assert code == 2 and "names the material 'TEST COAL', but the store" in err and "holds 'Test coal' under the same key 'test-coal'" in err
+    assert [r[1] for r in _rows(db)] == [1]
+    at = write_lab_workbook(tmp_path / "at.xlsx", {**MATERIAL, "name": "coal@2"}, LOCI)
+    code, _, err = cli(capsys, "materials", "import", at, "--db", db)
+    assert code == 2 and "may not contain '@' or '/'" in err
+
+
+def test_reimport_with_another_locus_model_is_refused_and_an_ignored_note_is_said(tmp_path, workbook, capsys):
+    db = tmp_path / "store.db"
+    assert cli(capsys, "materials", "import", workbook, "--db", db)[0] == 0
+    code, out, err = cli(capsys, "materials", "import", workbook, "--db", db, "--locus-model", "warren_spring", "--json")
+    assert code == 2 and out == ""
+    assert "already imported as version 1 with the linear locus model" in err and "warren_spring was not stored" in err
+    code, out, _ = cli(capsys, "materials", "import", workbook, "--db", db, "--note", "report 42")
+    assert code == 0 and "the note 'report 42' was not stored" in out
+
+
+def test_a_damaged_record_leaves_other_materials_usable_and_is_named(tmp_path, workbook, capsys, monkeypatch):
+    db = tmp_path / "store.db"
+    assert cli(capsys, "materials", "import", workbook, "--db", db)[0] == 0
+    other = write_lab_workbook(tmp_path / "other.xlsx", {**MATERIAL, "name": "Other coal"}, LOCI)
+    assert cli(capsys, "materials", "import", other, "--db", db)[0] == 0
+    with sqlite3.connect(db) as conn:
+        conn.execute("UPDATE versions SET reduced_json = '{broken' WHERE slug = 'other-coal'")
+    scene = tmp_path / "scene.toml"
+    scene.write_text('[material]\nname = "wheat"\n[wall]\nfriction_angle = 20\n[bunker]\ndiameter = 2.0\nheight = 5.0\n')
+    assert cli(capsys, "run", scene, "--db", db)[0] in (0, 1)  # the curated library and the other material still work
+    scene.write_text('[material]\nname = "Test coal"\n[wall]\nfriction_angle = 20\n[bunker]\ndiameter = 2.0\nheight = 5.0\n')
+    assert cli(capsys, "run", scene, "--db", db)[0] in (0, 1)
+    scene.write_text('[material]\nname = "Other coal"\n[wall]\nfriction_angle = 20\n[bunker]\ndiameter = 2.0\nheight = 5.0\n')
+    code, _, err = cli(capsys, "run", scene, "--db", db)
+    assert code == 2 and "left out as unreadable: version 1 of 'Other coal'" in err
+    code, out, _ = cli(capsys, "materials", "list", "--db", db)
+    assert code == 0 and "left out: version 1 of 'Other coal'" in out
+
+
+def test_a_flow_function_sheet_without_phi_still_gives_its_density(tmp_path, capsys, monkeypatch):
+    db = tmp_path / "store.db"
+    path = write_lab_workbook(
+        tmp_path / "ff.xlsx", {"name": "Tester export", "bulk density [kg/m3]": 700}, flow_function=[(2.0, 1.0), (6.0, 2.0)]
+    )
+    assert cli(capsys, "materials", "import", path, "--db", db)[0] == 0
+    registry = _registry(db, monkeypatch)
+    scene = {"material": {"name": "Tester export"}, "wall": {"friction_angle": 20.0}, "bunker": {"diameter": 2.0, "height": 5.0}}
+    with pytest.raises(Exception) as info:
+        scene_from_dict(scene, registry.materials)
+    assert "gives no angle of internal friction" in str(info.value) and "set material.internal_friction_angle" in str(info.value)
+    given = scene_from_dict({**scene, "material": {"name": "Tester export", "internal_friction_angle": 30.0}}, registry.materials)
+    assert given.material.weight_density == pytest.approx(700.0 * G_STANDARD)
+    assert "ff.xlsx version 1" in given.material.provenance["weight_density"]
+
+
+def test_an_ambiguous_or_falling_wall_surface_is_refused(tmp_path, capsys, monkeypatch):
+    db = tmp_path / "store.db"
+    walls = {"Steel": [(1.0, 0.4), (3.0, 1.2)], "steel": [(1.0, 0.2), (3.0, 0.6)], "falling": [(1.0, 0.6), (3.0, 0.4)]}
+    path = write_lab_workbook(tmp_path / "walls.xlsx", MATERIAL, LOCI, walls=walls)
+    assert cli(capsys, "materials", "import", path, "--db", db)[0] == 0
+    registry = _registry(db, monkeypatch)
+    base = {"material": {"name": "Test coal"}, "bunker": {"diameter": 2.0, "height": 5.0}}
+    exact = scene_from_dict({**base, "wall": {"surface": "steel"}}, registry.materials)
+    assert exact.wall.name == "steel" and exact.wall.friction_angle == pytest.approx(11.31, abs=0.01)  # atan(0.2), not Steel's 21.8
+    with pytest.raises(Exception) as info:
+        scene_from_dict({**base, "wall": {"surface": "STEEL"}}, registry.materials)
+    assert "could mean any of the wall tests 'Steel', 'steel'" in str(info.value)
+    with pytest.raises(Exception) as info:
+        scene_from_dict({**base, "wall": {"surface": "falling"}}, registry.materials)
+    assert "falling or flat fitted locus" in str(info.value) and "give wall.friction_angle instead" in str(info.value)

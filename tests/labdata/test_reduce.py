@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 
+import numpy as np
 import pytest
 
 from silocheck.labdata import reduce as rd
@@ -141,19 +142,38 @@ def test_warren_spring_locus_reduces_with_the_local_slope_at_E():
     assert r.status == "ok" and r.model == "warren_spring"
     slope = sc.warren_spring_slope_angle(4000.0, C, T, n)
     assert r.phi_lin == pytest.approx(slope, rel=REL)
-    assert r.cohesion == pytest.approx(pre.tau - 4000.0 * _tan(slope), rel=REL)
+    assert r.cohesion == pytest.approx(C, rel=REL)  # the curve at sigma = 0
     assert r.f_c == pytest.approx(sc.warren_spring_unconfined_yield_strength(C, T, n), rel=REL)
     # E lies on the line with the local slope: Jenike's closed form
     assert r.sigma_1 == pytest.approx(sc.jenike_major_consolidation_stress(4000.0, pre.tau, slope), rel=REL)
     assert r.delta > r.phi_lin
 
 
-def test_warren_spring_with_a_straight_locus_agrees_with_the_linear_reduction():
-    wb = workbook(loci=(locus("L", 5000.0, 700.0, 31.0, below=0.0),))
+@pytest.mark.parametrize("below", [0.0, 150.0, 600.0], ids=["E-on", "E-150Pa-below", "E-600Pa-below"])
+def test_warren_spring_with_a_straight_locus_agrees_with_the_linear_reduction(below):
+    wb = workbook(loci=(locus("L", 5000.0, 700.0, 31.0, below=below),))
     lin = rd.reduce_workbook(wb).loci[0]
     ws = rd.reduce_workbook(wb, locus_model="warren_spring").loci[0]
     assert ws.status == "ok"
-    assert (ws.sigma_1, ws.f_c, ws.delta, ws.phi_lin) == pytest.approx((lin.sigma_1, lin.f_c, lin.delta, lin.phi_lin), rel=1e-5)
+    assert (ws.sigma_1, ws.f_c, ws.delta, ws.phi_lin, ws.cohesion) == pytest.approx(
+        (lin.sigma_1, lin.f_c, lin.delta, lin.phi_lin, lin.cohesion), rel=1e-5
+    )
+
+
+def test_warren_spring_circle_through_E_touches_the_curve_when_E_lies_below_it():
+    """Independent check: the circle passes through E and its distance to the curve (dense sampling) is its radius."""
+    C, T, n = 450.0, 900.0, 1.5
+    sigma_E = 4000.0
+    pre = ShearPoint(sigma_E, sc.warren_spring_shear_stress(sigma_E, C, T, n) - 120.0, CellRef("Shear", 10))
+    pts = tuple(ShearPoint(s, sc.warren_spring_shear_stress(s, C, T, n), CellRef("Shear", 11 + k)) for k, s in enumerate((800.0, 1600.0, 2400.0, 3200.0)))
+    r = rd.reduce_locus(YieldLocusTest("ws", pre, pts), "warren_spring")
+    assert r.status == "ok", r.reason
+    p, R = (r.sigma_1 + r.sigma_2) / 2.0, (r.sigma_1 - r.sigma_2) / 2.0
+    assert math.hypot(sigma_E - p, pre.tau) == pytest.approx(R, rel=1e-9)
+    grid = np.linspace(-T * 0.999, sigma_E, 200_001)
+    curve = C * ((grid + T) / T) ** (1.0 / n)
+    assert np.min(np.hypot(grid - p, curve)) == pytest.approx(R, rel=1e-6)  # tangent: touches, never crosses
+    assert r.cohesion == pytest.approx(C, rel=1e-6) and r.delta > r.phi_lin
 
 
 def test_warren_spring_E_above_the_curve_fails():

@@ -543,3 +543,78 @@ def test_synonyms_are_unambiguous_within_a_sheet():
 )
 def test_split_header(text, split):
     assert split_header(text) == split
+
+
+# ------------------------------------------------------------------------------ found in review
+
+
+def test_a_misspelt_header_with_a_unit_is_an_error_not_a_dropped_column(tmp_path):
+    """'storage tme [h]' dropped silently would turn 24 h tests into instantaneous ones."""
+    loci = [(name, s, t, pts, 24) for name, s, t, pts, _ in LOCI]
+    path = _edit(_write(tmp_path, loci=loci), "Yield loci", F1="storage tme [h]")
+    message = _error(path)
+    assert message.startswith("sheet 'Yield loci', cell F1: header 'storage tme [h]' is not a column of sheet 'Yield loci'")
+    assert "did you mean 'storage time'?" in message
+
+
+def test_a_header_without_a_unit_is_a_notes_column_and_is_not_read(tmp_path):
+    path = _edit(_write(tmp_path), "Yield loci", F1="remarks", F2="operator: J. Smith")
+    assert [lt.test for lt in read_workbook(path).loci] == ["A", "B"]
+
+
+def test_two_sheets_that_read_as_one_are_an_error(tmp_path):
+    path = _write(tmp_path)
+    wb = openpyxl.load_workbook(path)
+    wb.create_sheet("Yield_Loci")
+    wb.save(path)
+    assert _error(path) == (
+        "workbook 'lab.xlsx' has two sheets 'Yield loci' and 'Yield_Loci' that both read as the same sheet: "
+        "expected one of them (merge the rows, or rename the other sheet)"
+    )
+
+
+def test_a_thousands_separator_is_refused_as_ambiguous(tmp_path):
+    path = _edit(_write(tmp_path, units={"stress": "Pa"}), "Yield loci", D2="1,250")
+    message = _error(path)
+    assert message.startswith("sheet 'Yield loci', cell D2 holds the text '1,250', which could be 1.250 (decimal comma) or 1250")
+    assert "expected a number in Pa" in message
+
+
+def test_an_excel_error_value_is_refused_in_a_text_column(tmp_path):
+    path = _edit(_write(tmp_path), "Yield loci", A2="#N/A")
+    assert _error(path) == "sheet 'Yield loci', cell A2 holds the error value #N/A: expected a text for 'test'"
+
+
+def test_a_percentage_formatted_moisture_is_read_in_percent(tmp_path):
+    path = _write(tmp_path, material={**MATERIAL, "moisture [%]": 0.085})
+    wb = openpyxl.load_workbook(path)
+    wb["Material"]["B3"].number_format = "0.0%"
+    wb.save(path)
+    assert read_workbook(path).properties["moisture"] == pytest.approx(8.5, rel=1e-12)
+
+
+def test_a_formula_whose_saved_value_is_empty_text_is_an_empty_cell(tmp_path):
+    """Excel saves =IF(Z8="","",Z8) of an empty Z8 as t="str" with an empty <v>: an empty cell, not a missing value."""
+    path = _write(tmp_path)
+    wb = openpyxl.load_workbook(path)
+    for col in "ABCDE":
+        wb["Yield loci"][f"{col}8"] = '=IF(Z8="","",Z8)'
+    wb.save(path)
+    with zipfile.ZipFile(path) as z:  # give the formulas the cached empty text Excel would have saved
+        parts = {n: z.read(n) for n in z.namelist()}
+    sheet = next(n for n in parts if n.startswith("xl/worksheets/") and b"IF(Z8" in parts[n])
+    xml = parts[sheet].decode()
+    xml = re.sub(r'<c r="([A-E]8)"([^>]*)><f>', r'<c r="\1"\2 t="str"><f>', xml)
+    parts[sheet] = xml.encode()
+    with zipfile.ZipFile(path, "w") as z:
+        for name, data in parts.items():
+            z.writestr(name, data)
+    assert [lt.test for lt in read_workbook(path).loci] == ["A", "B"]  # row 8 is empty, not an error
+
+
+def test_a_sheet_with_more_rows_than_a_tester_exports_is_refused(tmp_path, monkeypatch):
+    import silocheck.labdata.workbook as workbook
+
+    monkeypatch.setattr(workbook, "MAX_ROWS", 5)
+    message = _error(_write(tmp_path))
+    assert message.startswith("sheet 'Yield loci' has 6 rows below its header: expected at most 5")

@@ -88,3 +88,11 @@ def test_wall_stress_ratio_is_the_far_intersection_of_circle_and_wall_locus(delt
     a, b, c = 1 + t * t, -2.0, 1 - s * s
     sigma = (-b + math.sqrt(b * b - 4 * a * c)) / (2 * a)
     assert wall_normal_stress_ratio(delta, phi_w) == pytest.approx(sigma / (1 + s), rel=1e-12)
+
+
+def test_a_secant_angle_that_reaches_delta_decides_core_flow(make_scene, registry):
+    """With c_w large the secant angle at the outlet reaches delta: the closed form says no cone gives mass flow."""
+    r = _jenike(make_scene, registry, {"friction_angle": 22.0, "adhesion": 3.0})
+    assert r.values["wall_friction_angle_used"] == pytest.approx(48.0)
+    assert r.values["flow_regime"] == "core"
+    assert any("the wall is as rough as the flowing solid" in w for w in r.warnings)
