@@ -53,11 +53,11 @@ def progress_printer(mode: str):
     return show
 
 
-def output_path(raw: str, suffixes: tuple[str, ...], option: str = "--output") -> Path:
+def output_path(raw: str, suffixes: tuple[str, ...], option: str = "--output", example: str = "chart") -> Path:
     """Check an output file name before any work is done: its suffix, its folder, not a folder itself."""
     path = Path(raw)
     if path.is_dir():
-        raise SceneError(f"{option} {raw} is a folder: give a file name inside it, e.g. {path / ('chart' + suffixes[0])}")
+        raise SceneError(f"{option} {raw} is a folder: give a file name inside it, e.g. {path / (example + suffixes[0])}")
     if path.suffix.lower() not in suffixes:
         raise SceneError(f"{option} {raw} must end in {', '.join(suffixes[:-1])}{' or ' if len(suffixes) > 1 else ''}{suffixes[-1]}")
     if not path.parent.is_dir():

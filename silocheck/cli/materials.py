@@ -234,7 +234,7 @@ def _num(value) -> str:
 def _template(args) -> int:
     from silocheck.labdata.workbook import write_template
 
-    path = output_path(args.output, (".xlsx",), "OUT.xlsx")
+    path = output_path(args.output, (".xlsx",), "OUT.xlsx", example="lab")
     write_template(path)
     print(
         f"wrote {path}: fill in the sheets (see its Instructions sheet and docs/excel-format.md), then run 'silocheck materials import {path}'"
@@ -296,7 +296,7 @@ def _export(args) -> int:
         stored = store.get(name, version)
     text = json.dumps(export_version(stored), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
     if args.output:
-        path = output_path(args.output, (".json",), "--output")
+        path = output_path(args.output, (".json",), "--output", example="material")
         write_text(path, text)
         print(f"wrote {path}: {stored.name} version {stored.version} ({stored.file_name})")
     else:

@@ -46,7 +46,7 @@ def main(args) -> int:
         raise SceneError("say what to write: --pdf FILE and/or --xlsx FILE")
     for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx")):
         if target is not None:
-            output_path(target, (suffix,), option)
+            output_path(target, (suffix,), option, example="report")
     report = load_run_report(args.run)
     if "recorded_results" in report.hashes:
         print(f"silocheck: warning: {report.warnings[0]}", file=sys.stderr)

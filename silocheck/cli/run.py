@@ -68,7 +68,7 @@ def main(args) -> int:
     charts = args.charts == "yes" or (args.charts == "auto" and (args.json or args.pdf or args.xlsx))
     for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx")):  # before the work, not after it
         if target is not None:
-            output_path(target, (suffix,), option)
+            output_path(target, (suffix,), option, example="report")
     report = run_scene(scene, registry, methods=methods, progress=progress_printer(args.progress), charts=charts, time_limit=args.time_limit)
     if args.json:
         print(json.dumps(report.model_dump(mode="json"), indent=1, allow_nan=False))
