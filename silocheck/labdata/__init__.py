@@ -4,4 +4,5 @@
 - :mod:`silocheck.labdata.workbook`: read a workbook (``docs/excel-format.md``), write the template.
 - :mod:`silocheck.labdata.reduce`: yield loci, flow functions, wall friction, compressibility.
 - :mod:`silocheck.labdata.store`: the user store (SQLite), versioned and transactional.
+- :mod:`silocheck.labdata.source`: the store as the material source ``lab`` (a built-in plugin).
 """
