@@ -326,6 +326,16 @@ def load_scene(path: str | Path, db: MaterialDatabase) -> Scene:
     return scene_from_dict(parse_toml(decode_scene_bytes(data, str(p)), str(p)), db, str(p))
 
 
+def read_scene_stream(stream, db: MaterialDatabase, name: str = "<stdin>") -> Scene:
+    """Read a scene from a binary stream (``silocheck run -`` reads standard input), with the file's limits and checks."""
+    data = stream.read(MAX_BYTES + 1)
+    if len(data) > MAX_BYTES:
+        raise SceneError(f"scene from {name} is larger than {MAX_BYTES // 1_000_000} MB: a scene is a short text file")
+    if not data.strip():
+        raise SceneError(f"no scene on {name}: pipe a scene file in, e.g. 'silocheck run - < scene.toml'")
+    return scene_from_dict(parse_toml(decode_scene_bytes(data, name), name), db, "(standard input)" if name == "<stdin>" else name)
+
+
 def _file_kind(mode: int) -> str:
     """What a path that is not a regular file is, e.g. 'a character device' (/dev/zero)."""
     kinds = (

@@ -16,9 +16,8 @@ from silocheck import __version__, guard
 from silocheck.cli import chart, materials, methods, plugins, report, run
 from silocheck.cli.common import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK, SilocheckArgumentParser
 from silocheck.errors import SilocheckError
+from silocheck.labdata.store import STORE_VAR, using_store
 from silocheck.plugins import DISABLE_VAR, ENTRY_POINT_GROUP, ENV_VAR
-
-STORE_VAR = "SILOCHECK_DB"
 
 #: The commands, in the order ``--help`` lists them: each module has ``add_parser`` and ``main``.
 COMMANDS = (run, report, methods, materials, plugins, chart)
@@ -104,23 +103,6 @@ def _tolerant_console() -> None:
                 stream.reconfigure(errors="replace")
 
 
-@contextlib.contextmanager
-def _store_env(db: str | None):
-    """``--db DB``: the user store every material lookup of this command reads (SILOCHECK_DB), restored after."""
-    if not db:
-        yield
-        return
-    old = os.environ.get(STORE_VAR)
-    os.environ[STORE_VAR] = db
-    try:
-        yield
-    finally:
-        if old is None:
-            os.environ.pop(STORE_VAR, None)
-        else:
-            os.environ[STORE_VAR] = old
-
-
 def _main(argv: list[str] | None) -> int:
     parser = build_parser()
     try:
@@ -131,7 +113,7 @@ def _main(argv: list[str] | None) -> int:
         parser.print_help()
         return EXIT_BAD_INPUT
     try:
-        with _store_env(getattr(args, "db", None)):
+        with using_store(getattr(args, "db", None)):
             return args.main(args)
     except SilocheckError as exc:
         print(f"silocheck: error: {exc}", file=sys.stderr)

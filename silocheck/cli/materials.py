@@ -49,10 +49,12 @@ def add_parser(sub) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     msub = p.add_subparsers(dest="materials_command", metavar="ACTION")
-    msub.add_parser("list", parents=[common_options(nested=True)], help="list every solid in every material source")
+    lst = msub.add_parser("list", parents=[common_options(nested=True)], help="list every solid in every material source")
+    lst.add_argument("--json", action="store_true", help="print the sources and their entries as JSON")
     show = msub.add_parser("show", parents=[common_options(nested=True)], help="show one solid with its source (NAME or library/NAME)")
     show.add_argument("name", metavar="NAME", help="a library entry ('wheat', 'en1991-4/wheat') or an imported material ('coal', 'coal@2')")
     show.add_argument("--version", type=_positive_int, metavar="N", help="a stored version of an imported material (default: the latest)")
+    show.add_argument("--json", action="store_true", help="print the entry, the scene values it gives with their provenance, and (imported) its reduction as JSON")
     template = msub.add_parser("template", parents=[common_options(nested=True)], help="write an empty lab workbook with instructions")
     template.add_argument("output", metavar="OUT.xlsx", help="the workbook to write (.xlsx)")
     imp = msub.add_parser(
@@ -103,6 +105,19 @@ def _store(create: bool = False):
 
 def _list(args) -> int:
     db = load_registry(args.plugins_dir).materials
+    if getattr(args, "json", False):
+        doc = [
+            {
+                "name": src.name,
+                "priority": src.priority,
+                "description": src.description,
+                "entries": [{"id": e.qualified_id, "title": e.title, "status": e.status, "source": e.source} for e in src.entries()],
+                "left_out": list(getattr(src, "problems", [])),
+            }
+            for src in db.sources
+        ]
+        print(json.dumps(doc, indent=1, ensure_ascii=False))
+        return EXIT_OK
     for src in db.sources:
         entries = src.entries()
         print(f"{src.name}: {src.description} (priority {src.priority})")
@@ -119,6 +134,23 @@ def _show(args) -> int:
     db = load_registry(args.plugins_dir).materials
     name = f"{args.name}@{args.version}" if args.version is not None else args.name
     entry = db.get(name, field="NAME")
+    if getattr(args, "json", False):
+        fields, prov = entry.design_values()
+        doc = {
+            "entry": entry.model_dump(mode="json"),
+            "scene_values": {k: {"value": v, "provenance": prov.get(k, "")} for k, v in fields.items()},
+            "also_matches": [e.qualified_id for e in db.matches(args.name)[1:]],
+        }
+        if entry.library == "lab":
+            from silocheck.labdata.reduce import reduced_to_dict
+
+            base, _, pinned = entry.id.partition("@")
+            with _store() as store:
+                stored = store.get(base, int(pinned) if pinned else None, with_workbook=False)
+            doc["version"] = {"version": stored.version, "file": stored.file_name, "sha256": stored.sha256, "imported_at": stored.imported_at}
+            doc["reduced"] = reduced_to_dict(stored.reduced)
+        print(json.dumps(doc, indent=1, ensure_ascii=False, allow_nan=False))
+        return EXIT_OK
     print(f"{entry.title}  ({entry.qualified_id}, status {entry.status})")
     print(f"source: {entry.source}")
     if entry.notes:

@@ -13,7 +13,7 @@ from silocheck.errors import SceneError
 from silocheck.models.scene import MAX_TIME_LIMIT
 from silocheck.plugins import load_registry
 from silocheck.runner import run_scene
-from silocheck.scene_io import load_scene
+from silocheck.scene_io import load_scene, read_scene_stream
 
 EPILOG = """\
 examples:
@@ -21,6 +21,7 @@ examples:
   silocheck run examples/coal_bin.toml --pdf coal_bin.pdf --xlsx coal_bin.xlsx
   silocheck run examples/wheat_bin.toml --methods walker_hopper,jenike
   silocheck run examples/coal_hopper.toml --json > run.json     (then: silocheck report run.json --pdf r.pdf)
+  generate_scene | silocheck run -                             the scene from standard input
 
 exit codes: 0 every check passes (or none is given), 1 a check failed or could not be
 evaluated, 2 bad input, 4 no method produced a result (none applies, or every one failed).
@@ -37,7 +38,7 @@ def add_parser(sub) -> None:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("scene", metavar="SCENE", help="scene file (TOML, UTF-8); see docs/scenes.md")
+    p.add_argument("scene", metavar="SCENE", help="scene file (TOML, UTF-8), or - to read it from standard input; see docs/scenes.md")
     p.add_argument("--json", action="store_true", help="print the results as JSON instead of a table (docs/results.md)")
     p.add_argument("--methods", metavar="IDS", help="comma-separated method ids to run (default: all that apply)")
     p.add_argument("--progress", choices=("auto", "always", "never"), default="auto", help="show progress on stderr (auto: when stderr is a terminal)")
@@ -64,7 +65,7 @@ def main(args) -> int:
         raise SceneError(f"--time-limit {args.time_limit:g} is out of range: it must be > 0 and <= {MAX_TIME_LIMIT:g} s")
     methods = args.methods.split(",") if args.methods is not None else None
     registry = load_registry(args.plugins_dir)
-    scene = load_scene(args.scene, registry.materials)
+    scene = read_scene_stream(sys.stdin.buffer, registry.materials) if args.scene == "-" else load_scene(args.scene, registry.materials)
     charts = args.charts == "yes" or (args.charts == "auto" and (args.json or args.pdf or args.xlsx))
     for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx")):  # before the work, not after it
         if target is not None:

@@ -25,6 +25,7 @@ Only the standard library's :mod:`sqlite3` is used. Values inside are SI, as in
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -77,6 +78,26 @@ class StoreError(SilocheckError):
 # --------------------------------------------------------------------------- where the store lives
 
 
+STORE_VAR = "SILOCHECK_DB"
+
+
+@contextlib.contextmanager
+def using_store(path: str | os.PathLike[str] | None):
+    """Within the block, the user store is ``path`` (``SILOCHECK_DB``), as ``--db`` sets it; restored after. None changes nothing."""
+    if path is None or str(path) == "":
+        yield
+        return
+    old = os.environ.get(STORE_VAR)
+    os.environ[STORE_VAR] = str(path)
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop(STORE_VAR, None)
+        else:
+            os.environ[STORE_VAR] = old
+
+
 def default_store_path(environ: Mapping[str, str] | None = None) -> Path:
     """The user store's file: ``$SILOCHECK_DB``, else ``$XDG_DATA_HOME/silocheck/materials.db``, else ``~/.local/share/silocheck/materials.db``.
 
@@ -88,8 +109,8 @@ def default_store_path(environ: Mapping[str, str] | None = None) -> Path:
     '/xdg/silocheck/materials.db'
     """
     env = os.environ if environ is None else environ
-    if env.get("SILOCHECK_DB"):
-        return Path(env["SILOCHECK_DB"]).expanduser()
+    if env.get(STORE_VAR):
+        return Path(env[STORE_VAR]).expanduser()
     if env.get("XDG_DATA_HOME"):
         return Path(env["XDG_DATA_HOME"]).expanduser() / "silocheck" / "materials.db"
     return Path.home() / ".local" / "share" / "silocheck" / "materials.db"

@@ -7,7 +7,7 @@ value's unit is given in ``units``; ``docs/results.md`` documents every name.
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
@@ -153,3 +153,66 @@ class RunReport(BaseModel):
     def has_results(self) -> bool:
         """True when at least one method produced a result (status ok)."""
         return any(r.status == "ok" for r in self.results)
+
+    def result(self, method: str) -> MethodResult:
+        """The result of one method (KeyError naming the methods run when it is not among them)."""
+        for r in self.results:
+            if r.method == method:
+                return r
+        raise KeyError(f"no result of method {method!r}: the results are of {', '.join(r.method for r in self.results)}")
+
+    def to_json(self, indent: int | None = 1) -> str:
+        """The JSON document ``silocheck run --json`` prints (docs/results.md)."""
+        import json
+
+        return json.dumps(self.model_dump(mode="json"), indent=indent, allow_nan=False)
+
+    def rows(self) -> list[dict[str, Any]]:
+        """Every scalar value of every method as a plain table: method, status, name, value, unit, symbol, meaning.
+
+        A method that did not run (not applicable, failed) gives one row with its status and
+        reason under ``value``.
+        """
+        out: list[dict[str, Any]] = []
+        for r in self.results:
+            if r.status != "ok":
+                out.append({"method": r.method, "status": r.status, "name": "", "value": r.reason, "unit": "", "symbol": "", "meaning": ""})
+                continue
+            for name, value in r.values.items():
+                info = r.outputs.get(name)
+                out.append(
+                    {
+                        "method": r.method,
+                        "status": r.status,
+                        "name": name,
+                        "value": value,
+                        "unit": r.units.get(name, ""),
+                        "symbol": info.symbol if info else "",
+                        "meaning": info.description if info else "",
+                    }
+                )
+        return out
+
+    def profile_rows(self, method: str, name: str) -> list[dict[str, float]]:
+        """One profile of one method as rows {x_name: x, name: y}, e.g. [{'depth': 0.0, 'wall_normal_stress': 0.0}, ...]."""
+        r = self.result(method)
+        if name not in r.profiles:
+            raise KeyError(f"method {method!r} has no profile {name!r}: its profiles are {', '.join(r.profiles) or 'none'}")
+        p = r.profiles[name]
+        return [{p.x_name: x, name: y} for x, y in zip(p.x, p.y, strict=True)]
+
+    def check_rows(self) -> list[dict[str, Any]]:
+        """The design checks as rows: name, verdict, value, limit, unit, utilisation, governing method, reason."""
+        return [
+            {
+                "name": c.name,
+                "verdict": c.verdict,
+                "value": c.value,
+                "limit": c.limit,
+                "unit": c.unit,
+                "utilisation": c.utilisation,
+                "governing_method": c.governing_method,
+                "reason": c.reason,
+            }
+            for c in self.checks
+        ]

@@ -425,3 +425,15 @@ def test_an_ambiguous_or_falling_wall_surface_is_refused(tmp_path, capsys, monke
     with pytest.raises(Exception) as info:
         scene_from_dict({**base, "wall": {"surface": "falling"}}, registry.materials)
     assert "falling or flat fitted locus" in str(info.value) and "give wall.friction_angle instead" in str(info.value)
+
+
+def test_the_python_api_resolves_imported_materials_from_the_store_it_is_given(tmp_path, workbook, capsys):
+    import silocheck
+
+    db = tmp_path / "store.db"
+    assert cli(capsys, "materials", "import", workbook, "--db", db)[0] == 0
+    scene = {"material": {"name": "Test coal"}, "wall": {"surface": "stainless 2B"}, "hopper": {"shape": "conical", "half_angle": 10.0, "outlet": 0.3, "height": 2.0}}
+    report = silocheck.run(scene, db=db, methods=["jenike"])
+    assert report.result("jenike").status == "ok" and "coal.xlsx version 1" in report.material["provenance"]["flow_function"]
+    with pytest.raises(Exception, match="not in the material library"):
+        silocheck.run(scene)  # without the store: the tests' default store does not exist
