@@ -20,6 +20,7 @@ import contextlib
 import functools
 import hashlib
 import json
+import math
 import time
 from collections.abc import Callable, Sequence
 from datetime import UTC, datetime
@@ -326,6 +327,36 @@ def _dump(options: BaseModel) -> dict:
 # ------------------------------------------------------------------------------------------------
 
 
+def typing_mistake_warnings(scene: Scene) -> list[str]:
+    """Values that are valid but look like a typing mistake: a coefficient typed as an angle, kg/m^3 as kN/m^3, an angle from the horizontal."""
+    out = []
+    gamma = to_display(scene.material.weight_density, "weight_density")
+    if gamma > 100.0:
+        out.append(
+            f"material.weight_density = {gamma:g} kN/m^3 is heavier than any bulk solid (3-30 kN/m^3): if it is a bulk density in kg/m^3, "
+            f"write it with its unit, e.g. weight_density = \"{gamma:g} kg/m^3\""
+        )
+    walls = [("wall.friction_angle", scene.wall.friction_angle)]
+    if scene.hopper is not None and scene.hopper.wall_friction_angle is not None:
+        walls.append(("hopper.wall_friction_angle", scene.hopper.wall_friction_angle))
+    for name, angle in walls:
+        if 0.0 < angle < 1.0:
+            out.append(
+                f"{name} = {angle:g} deg is below 1 deg: if it is a friction coefficient mu_w, the angle is atan({angle:g}) = "
+                f"{math.degrees(math.atan(angle)):.3g} deg"
+            )
+    if 0.0 < scene.material.internal_friction_angle < 1.0:
+        phi = scene.material.internal_friction_angle
+        out.append(f"material.internal_friction_angle = {phi:g} deg is below 1 deg: if it is tan(phi), the angle is {math.degrees(math.atan(phi)):.3g} deg")
+    if scene.hopper is not None and scene.hopper.half_angle > 80.0:
+        a = scene.hopper.half_angle
+        out.append(
+            f"hopper.half_angle = {a:g} deg is a nearly flat hopper: the half-angle is measured from the vertical; if {a:g} deg is the wall's "
+            f"angle from the horizontal, the half-angle is {90.0 - a:g} deg"
+        )
+    return out
+
+
 def scene_warnings(scene: Scene, registry: Registry) -> list[str]:
     """Plausibility warnings about the inputs (warn, never reject)."""
     m = scene.material
@@ -335,6 +366,7 @@ def scene_warnings(scene: Scene, registry: Registry) -> list[str]:
             f"material.internal_friction_angle = {m.internal_friction_angle:g} deg is outside the practical range 15-65 deg of bulk solids "
             "(the methods' equations are valid beyond it, but such a value is most likely a typing error)"
         )
+    out.extend(typing_mistake_warnings(scene))
     if m.name:
         entry_id = m.name.split("/")[-1].split("@")[0]
         out.extend(

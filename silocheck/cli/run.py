@@ -12,7 +12,7 @@ from silocheck.cli.text import render
 from silocheck.errors import SceneError
 from silocheck.models.scene import MAX_TIME_LIMIT
 from silocheck.plugins import load_registry
-from silocheck.runner import run_scene
+from silocheck.runner import applicability, run_scene
 from silocheck.scene_io import load_scene, read_scene_stream
 
 EPILOG = """\
@@ -66,6 +66,11 @@ def main(args) -> int:
     methods = args.methods.split(",") if args.methods is not None else None
     registry = load_registry(args.plugins_dir)
     scene = read_scene_stream(sys.stdin.buffer, registry.materials) if args.scene == "-" else load_scene(args.scene, registry.materials)
+    for method_id in methods or ():  # a method asked for by name that cannot run here is a mistake in the command, not a result
+        method = registry.methods.get(method_id.strip())
+        reason = applicability(method, scene) if method is not None else None
+        if reason is not None:
+            raise SceneError(f"--methods {method_id.strip()}: {method_id.strip()} does not apply to this scene: {reason}")
     charts = args.charts == "yes" or (args.charts == "auto" and (args.json or args.pdf or args.xlsx))
     for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx")):  # before the work, not after it
         if target is not None:

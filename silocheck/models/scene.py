@@ -48,6 +48,10 @@ class RunSettings(BaseModel):
         return self.time_limits.get(method_id, self.time_limit)
 
 
+#: The words offices use for the two stress states of the vertical part.
+STATE_NAMES = {"active": "active", "filling": "active", "passive": "passive", "discharge": "passive", "emptying": "passive"}
+
+
 class Loads(BaseModel):
     """Loads on the top surface and the stress state assumed in the vertical part."""
 
@@ -59,8 +63,24 @@ class Loads(BaseModel):
     )
     state: Literal["active", "passive"] = Field(
         "active",
-        description="Stress state in the vertical part: active (filling, at rest; kappa = -1) | passive (discharge; kappa = +1).",
+        description="Stress state in the vertical part: active (or 'filling'; kappa = -1) | passive (or 'discharge'; kappa = +1).",
     )
+
+    @field_validator("state", mode="before")
+    @classmethod
+    def _state_names(cls, v: Any) -> Any:
+        """'filling' is the active state, 'discharge' (or 'emptying') the passive one; 'at_rest' is named as not supported."""
+        if not isinstance(v, str):
+            return v
+        key = v.strip().lower().replace("-", "_").replace(" ", "_")
+        if key in STATE_NAMES:
+            return STATE_NAMES[key]
+        if key in ("at_rest", "rest", "k0"):
+            raise ValueError(
+                f"{v!r}: the at-rest state is not a state of silocheck's methods: use 'active' (filling) or 'passive' (discharge); "
+                "for an at-rest ratio K0 give it as [options.janssen] K"
+            )
+        raise ValueError(f"{v!r} is not a stress state: use 'active' (or 'filling') or 'passive' (or 'discharge', 'emptying')")
 
     @property
     def kappa(self) -> int:

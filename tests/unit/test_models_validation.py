@@ -35,7 +35,8 @@ def _error(make_scene, **changes) -> str:
         pytest.param({"bunker": {"diamter": 2.0}}, "bunker.diamter is not a known field; valid fields here: section, diameter, side, width, length, area, perimeter, height", id="typo-field"),
         pytest.param({"bunker": {"section": "general", "diameter": None, "area": 10.0, "perimeter": 5.0}}, "a perimeter of 5 m cannot enclose an area of 10 m^2", id="impossible-general-section"),
         pytest.param({"loads": {"surcharge": -3}}, "loads.surcharge: -3 kPa is out of range: it must be >= 0 kPa", id="negative-surcharge"),
-        pytest.param({"loads": {"state": "settled"}}, "loads.state = 'settled' is invalid: input should be 'active' or 'passive'", id="unknown-state"),
+        pytest.param({"loads": {"state": "settled"}}, "loads.state: 'settled' is not a stress state: use 'active' (or 'filling') or 'passive' (or 'discharge', 'emptying')", id="unknown-state"),
+        pytest.param({"loads": {"state": "at rest"}}, "loads.state: 'at rest': the at-rest state is not a state of silocheck's methods", id="at-rest-state"),
         pytest.param({"loads": {"surcharge_width": 1.0}}, "loads.surcharge_width (a strip surcharge) applies to retaining walls only", id="strip-in-bunker"),
         pytest.param({"hopper": {"half_angle": 95, "outlet": 0.2}}, "hopper.half_angle: 95 deg is out of range: it must be > 0 deg and < 90 deg", id="hopper-angle"),
         pytest.param({"hopper": {"half_angle": 20, "outlet": 3.0}}, "hopper.outlet = 3 m must be smaller than the bunker span 2 m above it", id="outlet-too-big"),
@@ -116,3 +117,8 @@ def test_an_angle_too_small_to_mean_anything_is_refused(make_scene, value):
 def test_an_empty_time_flow_function_is_refused_like_an_empty_flow_function(make_scene):
     with pytest.raises(SceneError, match=r"the time flow function '24 h' is empty"):
         make_scene(material={"time_flow_functions": {"24 h": []}})
+
+
+@pytest.mark.parametrize("word,state", [("filling", "active"), ("Discharge", "passive"), ("emptying", "passive"), ("passive", "passive")])
+def test_offices_words_for_the_stress_state(make_scene, word, state):
+    assert make_scene(loads={"state": word}).loads.state == state

@@ -120,9 +120,34 @@ def test_an_empty_method_selection_is_an_error(registry, raw):
 def test_no_result_gives_exit_code_4(capsys, tmp_path):
     scene = tmp_path / "wall.toml"
     scene.write_text("[material]\nweight_density = 18\ninternal_friction_angle = 30\n[retaining_wall]\nheight = 5\n")
-    assert main(["run", str(scene), "--methods", "janssen,walker"]) == 4  # neither applies to a retaining wall
+    plugins = tmp_path / "plugins"
+    plugins.mkdir()
+    (plugins / "always_fails.py").write_text(
+        "from silocheck import hookimpl\n"
+        "from silocheck.errors import MethodFailed\n"
+        "from silocheck.methods import Applicability, Method\n"
+        "class AlwaysFails(Method):\n"
+        "    id = 'always_fails'\n"
+        "    title = 'A method that fails'\n"
+        "    references = ('test',)\n"
+        "    applicability = Applicability(scenes=('retaining_wall',))\n"
+        "    def compute(self, ctx):\n"
+        "        raise MethodFailed('on purpose')\n"
+        "@hookimpl\n"
+        "def register_methods(register):\n"
+        "    register(AlwaysFails())\n"
+    )
+    assert main(["run", str(scene), "--plugins-dir", str(plugins), "--methods", "always_fails"]) == 4  # it ran, and failed
     assert "no method produced a result" in capsys.readouterr().out
     assert main(["run", str(scene), "--methods", "rankine", "--json"]) == 0
+
+
+def test_a_method_asked_for_that_does_not_apply_is_bad_input(capsys, tmp_path):
+    scene = tmp_path / "wall.toml"
+    scene.write_text("[material]\nweight_density = 18\ninternal_friction_angle = 30\n[retaining_wall]\nheight = 5\n")
+    assert main(["run", str(scene), "--methods", "rankine,janssen"]) == 2
+    err = capsys.readouterr().err
+    assert "--methods janssen: janssen does not apply to this scene: needs a scene with [bunker]" in err
 
 
 def test_hashes_identify_the_inputs_and_the_results(registry, make_scene):
@@ -232,3 +257,24 @@ def test_text_output_survives_a_console_that_cannot_show_greek(tmp_path):
     out = subprocess.run([sys.executable, "-m", "silocheck", "run", str(scene), "--methods", "janssen"], capture_output=True, env=env, timeout=120)
     assert out.returncode == 0, out.stderr
     assert b"Silo ? ? 5" in out.stdout
+
+
+@pytest.mark.parametrize(
+    "changes,expected",
+    [
+        pytest.param({"material": {"weight_density": 816.0}}, 'write it with its unit, e.g. weight_density = "816 kg/m^3"', id="kg-as-kN"),
+        pytest.param({"wall": {"friction_angle": 0.4}}, "if it is a friction coefficient mu_w, the angle is atan(0.4) = 21.8 deg", id="mu-as-angle"),
+    ],
+)
+def test_typing_mistakes_are_warned(make_scene, registry, changes, expected):
+    from silocheck.runner import scene_warnings
+
+    assert any(expected in w for w in scene_warnings(make_scene(**changes), registry))
+    assert not any("typing" in w or "kg/m^3" in w or "mu_w" in w for w in scene_warnings(make_scene(), registry))
+
+
+def test_a_hopper_angle_from_the_horizontal_is_warned(make_scene, registry):
+    from silocheck.runner import scene_warnings
+
+    scene = make_scene(bunker=None, hopper={"shape": "conical", "half_angle": 85.0, "outlet": 0.3, "height": 1.0})
+    assert any("if 85 deg is the wall's angle from the horizontal, the half-angle is 5 deg" in w for w in scene_warnings(scene, registry))
