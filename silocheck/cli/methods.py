@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 from silocheck.cli.common import EXIT_OK, common_options
 from silocheck.plugins import load_registry
 from silocheck.runner import applicability
@@ -19,6 +21,7 @@ def add_parser(sub) -> None:
     p.add_argument("--scene", metavar="SCENE", help="show applicability to this scene, with reasons")
     p.add_argument("--outputs", action="store_true", help="list every value and profile each method declares, with symbol, unit and meaning")
     p.add_argument("--markdown", action="store_true", help="with --outputs: print the tables of docs/results.md instead")
+    p.add_argument("--json", action="store_true", help="print the methods (with --scene: whether each applies; with --outputs: what each gives) as JSON")
     p.set_defaults(main=main)
 
 
@@ -48,6 +51,28 @@ def main(args) -> int:
         print(outputs_markdown(registry.methods.values()), end="")
         return EXIT_OK
     scene = load_scene(args.scene, registry.materials) if args.scene else None
+    if args.json:
+        doc = []
+        for method in registry.methods.values():
+            item = {
+                "id": method.id,
+                "title": method.title,
+                "confidence": method.confidence,
+                "plugin": registry.method_plugins.get(method.id, "?"),
+                "applies_to": method.applicability.describe(),
+                "references": list(method.references),
+            }
+            if scene is not None:
+                reason = applicability(method, scene)
+                item["applies"], item["why_not"] = reason is None, reason
+            if args.outputs:
+                item["outputs"] = [
+                    {"name": o.name, "profile": o.profile, "unit": o.unit, "symbol": o.symbol, "meaning": o.description, "reference": o.reference}
+                    for o in method.outputs
+                ]
+            doc.append(item)
+        print(json.dumps(doc, indent=1, ensure_ascii=False))
+        return EXIT_OK
     for method in registry.methods.values():
         owner = registry.method_plugins.get(method.id, "?")
         print(f"{method.id:18} {method.title}  [{method.confidence}; plugin {owner}]")

@@ -94,3 +94,11 @@ def test_json_of_plugins_and_materials(capsys):
     wheat = json.loads(capsys.readouterr().out)
     assert wheat["entry"]["id"] == "wheat" and "internal_friction_angle" in wheat["scene_values"]
     assert "en1991-4/wheat" in wheat["scene_values"]["internal_friction_angle"]["provenance"]
+
+
+def test_json_of_methods(capsys):
+    assert main(["methods", "--json", "--scene", str(EXAMPLE), "--outputs"]) == 0
+    methods = {m["id"]: m for m in json.loads(capsys.readouterr().out)}
+    assert methods["janssen"]["applies"] is True and methods["rankine"]["applies"] is False
+    assert "retaining_wall" in methods["rankine"]["why_not"]
+    assert any(o["name"] == "K" and o["unit"] == "-" for o in methods["janssen"]["outputs"])

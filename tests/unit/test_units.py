@@ -42,3 +42,22 @@ def test_parse_quantity_errors_name_field_and_units(raw, kind, fragment):
         parse_quantity(raw, kind, "hopper.outlet")
     assert str(exc.value).startswith("hopper.outlet = ")
     assert fragment in str(exc.value)
+
+
+@pytest.mark.parametrize(
+    "raw,kind,si",
+    [
+        pytest.param("0.05 N/mm2", "stress", 5e4, id="N/mm2"),
+        pytest.param("0.05 N/mm²", "stress", 5e4, id="N/mm-superscript"),
+        pytest.param("1 ksf", "stress", 47880.25898, id="ksf"),
+        pytest.param("2 ksi", "stress", 2 * 6894757.293168, id="ksi"),
+        # 1 lbf/ft^3 = 4.4482216152605 N / (0.3048 m)^3 = 157.0874638 N/m^3 (exact definitions of lbf and ft)
+        pytest.param("50 pcf", "weight_density", 50 * 157.08746384625, id="pcf"),
+        pytest.param("50 lbf/ft3", "weight_density", 50 * 157.08746384625, id="lbf/ft3"),
+        pytest.param("2 klf", "force_per_length", 2 * 14593.902937206, id="klf"),
+    ],
+)
+def test_office_units(raw, kind, si):
+    from silocheck.units import parse_quantity
+
+    assert parse_quantity(raw, kind, "x") == pytest.approx(si, rel=1e-10)
