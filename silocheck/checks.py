@@ -123,7 +123,19 @@ def _profile_maximum(profile_name: str, criterion: str, description: str, kind: 
                 # profiles are stored in display units; upper_bound_check wants SI
                 candidates.append((r.method, KINDS[kind].to_si(y, prof.unit), f"peak at {prof.x_name} {x:.3g} {prof.x_unit}"))
         who = f"method {governing!r}" if governing else "any applicable method"
-        return upper_bound_check(criterion, description, limit, kind, candidates, governing, f"no {profile_name} profile from {who}")
+        check = upper_bound_check(criterion, description, limit, kind, candidates, governing, f"no {profile_name} profile from {who}")
+        if governing is None:  # a computed load left out of the envelope is named when it exceeds the limit, never hidden
+            above = []
+            for r in results:
+                prof = r.profiles.get(profile_name)
+                if r.status == "ok" and not r.in_envelope and prof is not None and prof.y:
+                    x, y = prof.peak()
+                    if KINDS[kind].to_si(y, prof.unit) > limit:
+                        above.append(f"{r.method} gives {y:.4g} {prof.unit} at {prof.x_name} {x:.3g} {prof.x_unit}")
+            if above:
+                note = f"not in the envelope but above the limit: {'; '.join(above)} (see the method's warnings for why it is left out)"
+                check = check.model_copy(update={"reason": f"{check.reason}; {note}" if check.reason else note})
+        return check
 
     return CheckDefinition(name=criterion, kind=kind, description=description, evaluate=evaluate)
 

@@ -65,8 +65,15 @@ class Reimbert(Method):
     )
 
     def why_not(self, scene):
-        """Reimbert's formula needs wall friction."""
-        return "needs wall friction (phi_w > 0): with a smooth wall its pressure has no finite limit" if scene.wall.friction_angle == 0 else None
+        """Reimbert's formula needs wall friction, and gives the filled (active) state only."""
+        if scene.wall.friction_angle == 0:
+            return "needs wall friction (phi_w > 0): with a smooth wall its pressure has no finite limit"
+        if scene.loads.state == "passive":
+            return (
+                "gives the pressures of the filled (active) state only: loads.state = passive (discharge) is not represented, "
+                "so it neither reports nor governs a discharge check"
+            )
+        return None
 
     def compute(self, ctx: MethodContext) -> None:
         """Pressures against depth below the highest solid-wall contact, with the heap height h_s."""
@@ -96,8 +103,6 @@ class Reimbert(Method):
         out.warn("Reimbert's method rests on one source [uncertain]; it equals EN 1991-4's squat-silo (modified Reimbert) formula with n = -2")
         if scene.kind == "bin":
             self._hopper(scene, out, z, p, gamma, r_h, mu_w, k, h_s, options.points)
-        if scene.loads.state == "passive":
-            out.warn("Reimbert's pressures are for the filled state; loads.state = passive is not represented")
 
 
     def _hopper(self, scene, out, z, p, gamma, r_h, mu_w, k, h_s, points):

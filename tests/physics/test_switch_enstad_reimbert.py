@@ -388,3 +388,14 @@ def test_surface_domain():
         janssen_heaped_vertical_stress(1.0, GAMMA, 4.0, 0.4, 0.5, 1.0, "cone", "average")
     with pytest.raises(DomainError):
         heap_height(4.0, 90.0)
+
+
+def test_reimbert_does_not_apply_to_the_discharge_state(make_scene, registry):
+    """Reimbert's pressures are for the filled state: in a passive (discharge) scene it is not applicable, so it cannot govern."""
+    from silocheck.runner import run_scene
+
+    report = run_scene(make_scene(loads={"state": "discharge"}, checks={"max_wall_normal_stress": 40.0}), registry)
+    reimbert = report.result("reimbert")
+    assert reimbert.status == "not_applicable" and "filled (active) state only" in reimbert.reason
+    assert report.checks[0].governing_method != "reimbert"
+    assert run_scene(make_scene(), registry, methods=["reimbert"]).result("reimbert").status == "ok"

@@ -66,3 +66,18 @@ def test_a_criterion_that_breaks_is_not_evaluated_not_a_crash(make_scene):
     report = run_scene(make_scene(checks={"bad_criterion": 10}), reg, methods=["janssen"])
     (check,) = report.checks
     assert check.verdict == "not_evaluated" and "not a finite number" in check.reason
+
+
+def test_a_load_left_out_of_the_envelope_is_named_when_it_exceeds_the_limit(registry):
+    """wheat_bunker passes at 50 % while walters_switch (not in the envelope) gives 166.6 kPa at the switch: the check says so."""
+    from pathlib import Path
+
+    from silocheck.runner import run_scene
+    from silocheck.scene_io import load_scene
+
+    scene = load_scene(Path(__file__).resolve().parents[2] / "examples" / "wheat_bunker.toml", registry.materials)
+    (check,) = [c for c in run_scene(scene, registry).checks if c.name == "max_wall_normal_stress"]
+    assert check.verdict == "pass" and check.governing_method != "walters_switch"
+    assert "not in the envelope but above the limit: walters_switch gives 166.6 kPa" in check.reason
+    quiet = run_scene(scene, registry, methods=["janssen", "walker"]).checks[0]
+    assert "not in the envelope" not in (quiet.reason or "")
