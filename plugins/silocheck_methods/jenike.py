@@ -117,6 +117,12 @@ class Jenike(Method):
             "mass, core, or 'not decided': mass only when the half-angle is at least mass_flow_margin below the limit",
         ),
         value("mass_flow_margin", "angle", "alpha_c - alpha", "mass-flow limit minus the half-angle (negative beyond the limit)"),
+        value(
+            "recommended_half_angle",
+            "angle",
+            "alpha_max",
+            "the largest (least steep) half-angle that still gives mass flow with the required margin: mass_flow_limit - mass_flow_margin",
+        ),
         value("arch_factor_H", "dimensionless", "H", "Jenike's arch factor H(alpha)", "Jenike (1964), Bulletin 123"),
         value("q_axis", "dimensionless", "q_0", "q = p/(gamma r) of the radial field on the axis"),
         value("q_wall", "dimensionless", "q_w", "q = p/(gamma r) of the radial field at the wall"),
@@ -352,6 +358,8 @@ class Jenike(Method):
                 return "unknown"
         out.value("mass_flow_limit", limit_value)
         out.value("mass_flow_limit_source", source)
+        if limit_value - options.mass_flow_margin > 0.0:
+            out.value("recommended_half_angle", limit_value - options.mass_flow_margin)
         decision = mass_flow_regime(alpha, limit_value, options.mass_flow_margin)
         out.value("flow_regime", decision.regime)
         out.value("mass_flow_margin", decision.margin)

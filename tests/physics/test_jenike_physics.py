@@ -380,3 +380,21 @@ def test_mass_flow_margin_option_and_impossible_limit():
     assert mass_flow_regime(36.427 - 3.0, 36.427).regime == "mass"
     with pytest.raises(DomainError):
         mass_flow_regime(20.0, 30.0, margin=-1.0)
+
+
+def test_recommended_half_angle_is_the_limit_less_the_margin(registry):
+    """The hopper an engineer can draw: the mass-flow limit less the required margin (3 deg by default, or as given)."""
+    from pathlib import Path
+
+    from silocheck.runner import run_scene
+    from silocheck.scene_io import load_scene, scene_from_dict
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "coal_hopper.toml"
+    r = run_scene(load_scene(path, registry.materials), registry, methods=["jenike"]).result("jenike")
+    assert r.values["recommended_half_angle"] == pytest.approx(r.values["mass_flow_limit"] - 3.0, abs=1e-12)
+    import tomllib
+
+    data = tomllib.loads(path.read_text())
+    data["options"] = {"jenike": {"mass_flow_margin": 5.0}}
+    r5 = run_scene(scene_from_dict(data, registry.materials), registry, methods=["jenike"]).result("jenike")
+    assert r5.values["recommended_half_angle"] == pytest.approx(r.values["mass_flow_limit"] - 5.0, abs=1e-9)
