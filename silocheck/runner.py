@@ -367,6 +367,12 @@ def scene_warnings(scene: Scene, registry: Registry) -> list[str]:
             "(the methods' equations are valid beyond it, but such a value is most likely a typing error)"
         )
     out.extend(typing_mistake_warnings(scene))
+    if "wall" not in scene.model_fields_set:
+        effect = {
+            "retaining_wall": "which gives the largest horizontal thrust and no wall friction force",
+            "bunker": "which gives the largest wall normal stress and no wall friction load",
+        }.get(scene.kind, "which gives the largest wall normal stress but the easiest mass flow (unconservative for flow design)")
+        out.append(f"no [wall] table: the wall is taken as smooth (phi_w = 0), {effect}; give [wall] friction_angle for the real wall")
     if m.name:
         entry_id = m.name.split("/")[-1].split("@")[0]
         out.extend(

@@ -122,6 +122,16 @@ class Wall(BaseModel):
         description="For each field taken from a wall test: where it came from. Fields not listed were given in the scene.",
     )
 
+    @model_validator(mode="before")
+    @classmethod
+    def _friction_angle_given(cls, data):
+        if isinstance(data, dict) and "friction_angle" not in data:
+            raise ValueError(
+                "a [wall] table needs friction_angle: the wall friction angle phi_w in deg (0 for a smooth wall), "
+                "or surface = '...' naming a wall test of an imported material; leave the table out for a smooth wall"
+            )
+        return data
+
     @property
     def phi_w(self) -> float:
         """Wall friction angle [deg]."""

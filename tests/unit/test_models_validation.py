@@ -122,3 +122,18 @@ def test_an_empty_time_flow_function_is_refused_like_an_empty_flow_function(make
 @pytest.mark.parametrize("word,state", [("filling", "active"), ("Discharge", "passive"), ("emptying", "passive"), ("passive", "passive")])
 def test_offices_words_for_the_stress_state(make_scene, word, state):
     assert make_scene(loads={"state": word}).loads.state == state
+
+
+def test_a_wall_table_without_friction_angle_says_what_to_give(make_scene):
+    with pytest.raises(SceneError) as info:
+        make_scene(wall={"friction_angle": None, "name": "steel"})
+    assert "a [wall] table needs friction_angle" in str(info.value) and "leave the table out for a smooth wall" in str(info.value)
+
+
+def test_no_wall_table_is_a_smooth_wall_with_a_warning(make_scene, registry):
+    from silocheck.runner import scene_warnings
+
+    scene = make_scene(wall=None)
+    assert scene.wall.friction_angle == 0.0
+    assert any(w.startswith("no [wall] table: the wall is taken as smooth") for w in scene_warnings(scene, registry))
+    assert not any("no [wall] table" in w for w in scene_warnings(make_scene(), registry))
