@@ -16,6 +16,7 @@ from silocheck_reports.units import scene_units
 from silocheck import hookimpl
 from silocheck.citations import SOURCES, citations, docs_links
 from silocheck.models.result import MethodResult, Profile
+from silocheck.tables import value_at
 
 VERDICT = {"pass": "PASS", "fail": "FAIL", "not_evaluated": "NOT EVALUATED"}
 STATUS = {"ok": "ok", "not_applicable": "not applicable", "failed": "failed"}
@@ -193,33 +194,6 @@ def build_applicability(ctx: ReportContext) -> list[Block]:
 # ------------------------------------------------------------------------------------------------
 # 4. Comparison of the methods
 # ------------------------------------------------------------------------------------------------
-
-
-def _split(profile: Profile) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Pieces of a profile between repeated abscissae (a bin's profile jumps at the transition)."""
-    x, y = np.asarray(profile.x), np.asarray(profile.y)
-    cuts = [i + 1 for i in range(len(x) - 1) if x[i + 1] <= x[i]]
-    return [(x[a:b], y[a:b]) for a, b in zip([0, *cuts], [*cuts, len(x)], strict=True) if b - a >= 1]
-
-
-def value_at(profile: Profile, depth: float, side: str = "below", span: tuple[float, float] | None = None) -> float | None:
-    """The profile at a depth (linear between points); at a jump, the value just above or just below.
-
-    "above" needs a piece reaching down to the depth from above, "below" one going on below it,
-    so that a profile of the hopper alone gives nothing just above the transition and one of
-    the vertical part alone nothing just below it. Only at the ends of the whole scene
-    (``span``: the top of the fill and the outlet or base) does either side do.
-    """
-    pieces = [(x, y) for x, y in _split(profile) if x[0] - 1e-9 <= depth <= x[-1] + 1e-9]
-    top, bottom = span if span is not None else (profile.x[0], profile.x[-1])
-    if side == "above":
-        pieces = [(x, y) for x, y in pieces if x[0] < depth - 1e-9 or abs(depth - top) <= 1e-9]
-    else:
-        pieces = [(x, y) for x, y in pieces if x[-1] > depth + 1e-9 or abs(depth - bottom) <= 1e-9]
-    if not pieces:
-        return None
-    x, y = pieces[-1] if side == "below" else pieces[0]
-    return float(np.interp(depth, x, y))
 
 
 def depth_span(ctx: ReportContext) -> tuple[float, float]:

@@ -3,17 +3,21 @@
 from __future__ import annotations
 
 import argparse
+import csv
+import io
 import json
 import math
 import sys
+from pathlib import Path
 
-from silocheck.cli.common import EXIT_CHECK_FAILED, EXIT_NO_RESULT, EXIT_OK, common_options, output_path, progress_printer
+from silocheck.cli.common import EXIT_CHECK_FAILED, EXIT_NO_RESULT, EXIT_OK, common_options, output_path, progress_printer, write_text
 from silocheck.cli.text import render
 from silocheck.errors import SceneError
 from silocheck.models.scene import MAX_TIME_LIMIT
 from silocheck.plugins import load_registry
 from silocheck.runner import applicability, run_scene
 from silocheck.scene_io import load_scene, read_scene_stream
+from silocheck.units import parse_quantity
 
 EPILOG = """\
 examples:
@@ -48,6 +52,13 @@ def add_parser(sub) -> None:
         metavar="SECONDS",
         help=f"time limit of each method [s] (default: the scene's [run] time_limit, 60 s); at most {MAX_TIME_LIMIT:g}",
     )
+    p.add_argument(
+        "--table",
+        choices=("depth",),
+        help="depth: print every method's wall normal, wall shear and vertical stress at round depths (see --step) after the summary",
+    )
+    p.add_argument("--step", default="1", metavar="LENGTH", help="depth step of --table depth and --csv, e.g. 1, 0.5 or '500 mm' (default 1 m)")
+    p.add_argument("--csv", metavar="FILE", help="also write the stresses at round depths (--step) to FILE.csv: depth, side, method, quantity, value, unit")
     p.add_argument("--pdf", metavar="FILE", help="also write the PDF calculation report (A4) to FILE")
     p.add_argument("--xlsx", metavar="FILE", help="also write the Excel workbook to FILE")
     p.add_argument(
@@ -72,14 +83,21 @@ def main(args) -> int:
         if reason is not None:
             raise SceneError(f"--methods {method_id.strip()}: {method_id.strip()} does not apply to this scene: {reason}")
     charts = args.charts == "yes" or (args.charts == "auto" and (args.json or args.pdf or args.xlsx))
-    for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx")):  # before the work, not after it
+    for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx"), ("--csv", args.csv, ".csv")):  # before the work
         if target is not None:
             output_path(target, (suffix,), option, example="report")
+    step = parse_quantity(args.step, "length", "--step") if (args.table or args.csv) else None
     report = run_scene(scene, registry, methods=methods, progress=progress_printer(args.progress), charts=charts, time_limit=args.time_limit)
     if args.json:
         print(json.dumps(report.model_dump(mode="json"), indent=1, allow_nan=False))
     else:
         print(render(report))
+        if args.table == "depth":
+            print()
+            print(depth_table_text(report.depth_rows(step)))
+    if args.csv:
+        write_depth_csv(Path(args.csv), report.depth_rows(step))
+        print(f"wrote {args.csv}", file=sys.stderr if args.json else sys.stdout)
     if args.pdf or args.xlsx:
         from silocheck_reports import write_reports
 
@@ -88,3 +106,33 @@ def main(args) -> int:
     if not report.has_results:
         return EXIT_NO_RESULT
     return EXIT_CHECK_FAILED if report.failed_checks else EXIT_OK
+
+
+def depth_table_text(rows: list[dict]) -> str:
+    """One block per quantity: a row per depth (and side, at a transition), a column per method."""
+    if not rows:
+        return "no depth profiles to tabulate"
+    blocks = []
+    for quantity in dict.fromkeys(r["quantity"] for r in rows):
+        mine = [r for r in rows if r["quantity"] == quantity]
+        methods = list(dict.fromkeys(r["method"] for r in mine))
+        unit = mine[0]["unit"]
+        keys = list(dict.fromkeys((r["depth"], r["side"]) for r in mine))
+        at = {(r["depth"], r["side"], r["method"]): r["value"] for r in mine}
+        widths = [max(len(m), 8) for m in methods]
+        lines = [f"{quantity} [{unit}] at round depths", f"{'depth [m]':>9} {'':5} " + " ".join(f"{m:>{w}}" for m, w in zip(methods, widths, strict=True))]
+        for depth, side in keys:
+            cells = [f"{at[(depth, side, m)]:>{w}.4g}" if (depth, side, m) in at else f"{'-':>{w}}" for m, w in zip(methods, widths, strict=True)]
+            lines.append(f"{depth:>9.4g} {side:5} " + " ".join(cells))
+        blocks.append("\n".join(lines))
+    return "\n\n".join(blocks)
+
+
+def write_depth_csv(path: Path, rows: list[dict]) -> None:
+    """The depth rows as CSV (comma-separated, a header row, depths in m and values in the unit column)."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=["depth", "side", "method", "quantity", "value", "unit"], lineterminator="\n")
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({**r, "depth": f"{r['depth']:.6g}", "value": f"{r['value']:.6g}"})
+    write_text(path, buffer.getvalue(), "--csv")

@@ -201,6 +201,12 @@ class RunReport(BaseModel):
         p = r.profiles[name]
         return [{p.x_name: x, name: y} for x, y in zip(p.x, p.y, strict=True)]
 
+    def depth_rows(self, step: float = 1.0) -> list[dict[str, Any]]:
+        """Every method's wall normal, wall shear and vertical stress at round depths (``step`` [m]): see :func:`silocheck.tables.depth_rows`."""
+        from silocheck.tables import depth_rows
+
+        return depth_rows(self, step)
+
     def check_rows(self) -> list[dict[str, Any]]:
         """The design checks as rows: name, verdict, value, limit, unit, utilisation, governing method, reason."""
         return [
