@@ -71,3 +71,13 @@ def write_text(path: Path, text: str, option: str = "--output") -> None:
         path.write_text(text, encoding="utf-8")
     except OSError as exc:
         raise SceneError(f"{option} {path}: cannot write the file ({exc.strerror or exc})") from None
+
+
+def write_or_print(text: str, output: str | None, suffix: str, example: str, wrote: str = "") -> None:
+    """Write ``text`` to ``output`` (checked like any output file) and say so, or print it to standard output."""
+    if output:
+        path = output_path(output, (suffix,), "--output", example=example)
+        write_text(path, text)
+        print(f"wrote {path}{': ' + wrote if wrote else ''}")
+    else:
+        sys.stdout.write(text)

@@ -15,7 +15,7 @@ import sys
 import textwrap
 from pathlib import Path
 
-from silocheck.cli.common import EXIT_OK, common_options, output_path, write_text
+from silocheck.cli.common import EXIT_OK, common_options, output_path, write_or_print
 from silocheck.materials import LibraryEntry
 from silocheck.plugins import load_registry
 
@@ -327,10 +327,5 @@ def _export(args) -> int:
     with _store() as store:
         stored = store.get(name, version)
     text = json.dumps(export_version(stored), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
-    if args.output:
-        path = output_path(args.output, (".json",), "--output", example="material")
-        write_text(path, text)
-        print(f"wrote {path}: {stored.name} version {stored.version} ({stored.file_name})")
-    else:
-        sys.stdout.write(text)
+    write_or_print(text, args.output, ".json", "material", f"{stored.name} version {stored.version} ({stored.file_name})")
     return EXIT_OK

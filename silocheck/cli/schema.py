@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from typing import Any
 
-from silocheck.cli.common import EXIT_OK, common_options, output_path, write_text
+from silocheck.cli.common import EXIT_OK, common_options, write_or_print
 
 EPILOG = """\
 examples:
@@ -58,11 +57,5 @@ def add_parser(sub) -> None:
 
 def main(args) -> int:
     """Print or write the schema."""
-    text = json.dumps(scene_schema(), indent=1, ensure_ascii=False) + "\n"
-    if args.output:
-        path = output_path(args.output, (".json",), "--output", example="silocheck-scene.schema")
-        write_text(path, text)
-        print(f"wrote {path}")
-    else:
-        sys.stdout.write(text)
+    write_or_print(json.dumps(scene_schema(), indent=1, ensure_ascii=False) + "\n", args.output, ".json", "silocheck-scene.schema")
     return EXIT_OK

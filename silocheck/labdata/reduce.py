@@ -102,6 +102,17 @@ def _failed(test: YieldLocusTest, reason: str, model: str, flags: list[str], **v
     return LocusResult(test.test, test.storage_time_h, "failed", reason, model=model, flags=tuple(flags), refs=_refs(test), **values)
 
 
+def _flag_points_off_the_locus(test: YieldLocusTest, residuals: np.ndarray, flags: list[str]) -> None:
+    """Flag the shear points whose residual [Pa] exceeds OFF_LOCUS_FRACTION of tau_E, naming their rows."""
+    limit = OFF_LOCUS_FRACTION * test.preshear.tau
+    off = [(p, r) for p, r in zip(test.points, residuals, strict=True) if abs(r) > limit]
+    if off:
+        flags.append(
+            f"{len(off)} point(s) off the locus by more than {100 * OFF_LOCUS_FRACTION:g} % of tau_E ({limit / 1000:.4g} kPa): "
+            + "; ".join(f"{p.ref} residual {r / 1000:+.4g} kPa" for p, r in off)
+        )
+
+
 def _refs(test: YieldLocusTest) -> tuple[CellRef, ...]:
     return (test.preshear.ref, *(p.ref for p in test.points))
 
@@ -188,14 +199,7 @@ def reduce_locus(test: YieldLocusTest, model: str = "linear") -> LocusResult:
             f"negative cohesion within scatter: the free fit gives c = {(free_c) / 1000:.4g} kPa (scatter {(scatter) / 1000:.3g} kPa); "
             "the locus is refitted through the origin (least squares with c >= 0, c = 0)"
         )
-    residuals = tau - (fit.c + tan_phi * sigma)
-    limit = OFF_LOCUS_FRACTION * tau_E
-    off = [(p, r) for p, r in zip(test.points, residuals, strict=True) if abs(r) > limit]
-    if off:
-        flags.append(
-            f"{len(off)} point(s) off the locus by more than {100 * OFF_LOCUS_FRACTION:g} % of tau_E ({(limit) / 1000:.4g} kPa): "
-            + "; ".join(f"{p.ref} residual {(r) / 1000:+.4g} kPa" for p, r in off)
-        )
+    _flag_points_off_the_locus(test, tau - (fit.c + tan_phi * sigma), flags)
     return _finish(test, fit.c, fit.phi, Fit(n, fit.rms, fit.r2), "linear", flags, sc.unconfined_yield_strength)
 
 
@@ -264,14 +268,7 @@ def _reduce_warren_spring(test: YieldLocusTest, sigma: np.ndarray, tau: np.ndarr
             flags,
             fit=fit,
         )
-    residuals = tau - np.array([sc.warren_spring_shear_stress(s, ws.C, ws.T, ws.n) for s in sigma])
-    limit = OFF_LOCUS_FRACTION * tau_E
-    off = [(p, r) for p, r in zip(test.points, residuals, strict=True) if abs(r) > limit]
-    if off:
-        flags.append(
-            f"{len(off)} point(s) off the locus by more than {100 * OFF_LOCUS_FRACTION:g} % of tau_E ({(limit) / 1000:.4g} kPa): "
-            + "; ".join(f"{p.ref} residual {(r) / 1000:+.4g} kPa" for p, r in off)
-        )
+    _flag_points_off_the_locus(test, tau - np.array([sc.warren_spring_shear_stress(s, ws.C, ws.T, ws.n) for s in sigma]), flags)
     try:
         sigma_t = sc.warren_spring_tangent_point(sigma_E, tau_E, ws.C, ws.T, ws.n)
     except DomainError as exc:
