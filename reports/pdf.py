@@ -42,6 +42,7 @@ from silocheck.models.result import RunReport
 MARGIN = 16 * mm
 PAGE_W, PAGE_H = A4
 FRAME_W = PAGE_W - 2 * MARGIN
+FRAME_H = PAGE_H - 2 * MARGIN
 GREY = colors.HexColor("#5d6d7e")
 LIGHT = colors.HexColor("#e5e8ec")
 PROJECT_FIELDS = (
@@ -111,8 +112,13 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[Any]], widths: Sequenc
         data.append([_p(h, styles["head"]) for h in header])
     for row in rows:
         data.append([_p(_capped(v), styles["head"] if key_values and i == 0 else styles["cell"]) for i, v in enumerate(row)])
-    # splitInRow: a row taller than what is left of the page continues on the next one
-    table = RLTable(data, colWidths=col, repeatRows=0 if key_values or not header else 1, hAlign="LEFT", splitInRow=1)
+    repeat = 0 if key_values or not header else 1
+    table = RLTable(data, colWidths=col, repeatRows=repeat, hAlign="LEFT")
+    table.wrap(FRAME_W, FRAME_H)
+    if max(table._rowHeights, default=0.0) > 0.9 * FRAME_H:
+        # only a row taller than a page is split inside (it cannot move to the next page whole);
+        # other rows move whole, so no row is cut in two across a page break
+        table = RLTable(data, colWidths=col, repeatRows=repeat, hAlign="LEFT", splitInRow=1)
     style = [
         ("GRID", (0, 0), (-1, -1), 0.3, colors.HexColor("#b3b6b7")),
         ("VALIGN", (0, 0), (-1, -1), "TOP"),
@@ -136,7 +142,7 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[Any]], widths: Sequenc
 
 def _figure(block: Figure, styles, width: float = FRAME_W) -> list:
     drawing = block.plot.drawing(width=width, plot_height=block.plot_height)
-    limit = PAGE_H - 2 * MARGIN - 40 * mm
+    limit = FRAME_H - 40 * mm
     if drawing.height > limit:  # never taller than a page
         scale = limit / drawing.height
         drawing.scale(scale, scale)
@@ -303,7 +309,11 @@ def _headings_with_figures(story: list) -> list:
             while j < len(story) and (isinstance(story[j], Spacer) or (isinstance(story[j], Paragraph) and story[j].style.name in ("note", "body"))):
                 j += 1
             if j < len(story) and getattr(story[j], "silocheck_figure", False):
-                out.append(KeepTogether(story[i : j + 1]))
+                # flattened: a KeepTogether nested in another measures its content as too tall and
+                # pushes the group to the next page even when it fits
+                figure = story[j]
+                inner = list(figure._content) if isinstance(figure, KeepTogether) else [figure]
+                out.append(KeepTogether(story[i:j] + inner))
                 i = j + 1
                 continue
         out.append(item)
@@ -328,7 +338,7 @@ def write_pdf(report: RunReport, sections: Sequence[ReportSection], path: Path) 
         subject="Design check calculation",
         creator="silocheck",
     )
-    doc.addPageTemplates([PageTemplate(id="page", frames=[Frame(MARGIN, MARGIN, FRAME_W, PAGE_H - 2 * MARGIN, id="body")])])
+    doc.addPageTemplates([PageTemplate(id="page", frames=[Frame(MARGIN, MARGIN, FRAME_W, FRAME_H, id="body")])])
 
     class Canvas(_NumberedCanvas):
         pass

@@ -308,12 +308,23 @@ def build_comparison(ctx: ReportContext) -> list[Block]:
 # ------------------------------------------------------------------------------------------------
 
 
-def values_table(result: MethodResult) -> Table:
-    rows = []
+#: Text values longer than this go into a table of their own, where they have the width to be read.
+LONG_TEXT = 32
+
+
+def values_table(result: MethodResult) -> list[Table]:
+    """The values of a method with symbol, unit, meaning and equation; long text values (a basis sentence) below, full width."""
+    rows, texts = [], []
     for name, value in result.values.items():
         info = result.outputs.get(name)
+        if isinstance(value, str) and len(value) > LONG_TEXT:
+            texts.append([name, value])
+            continue
         rows.append([name, greek(info.symbol) if info else "", fmt(value), result.units.get(name, "") or "", info.description if info else "", info.reference if info else ""])
-    return Table(["name", "symbol", "value", "unit", "meaning", "equation"], rows, widths=[2.4, 1.0, 0.9, 0.6, 2.7, 1.7], caption=f"{result.method}: values")
+    tables = [Table(["name", "symbol", "value", "unit", "meaning", "equation"], rows, widths=[2.4, 1.0, 0.9, 0.6, 2.7, 1.7], caption=f"{result.method}: values")]
+    if texts:
+        tables.append(Table(["name", "text"], texts, widths=[2.4, 6.9], caption=f"{result.method}: statements"))
+    return tables
 
 
 GREEK = {
@@ -357,7 +368,7 @@ def build_methods(ctx: ReportContext) -> list[Block]:
         tag = f"Confidence: {r.confidence}" + (" (" + "; ".join(r.confidence_reasons) + ")" if r.confidence_reasons else "") + "."
         blocks.append(Text(tag, "note"))
         if r.values:
-            blocks.append(values_table(r))
+            blocks.extend(values_table(r))
         for name, prof in r.profiles.items():
             info = r.outputs.get(name)
             blocks.append(Figure(profile_plot(r, name, prof), info.description if info else name, plot_height=120.0))
