@@ -58,7 +58,8 @@ def add_parser(sub) -> None:
         "--scheduler",
         metavar="ADDRESS",
         help="address of a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (with --executor dask; its workers need silocheck installed, "
-        "and the same --plugins-dir paths)",
+        "and the same --plugins-dir paths; an unreachable address is an error after Dask's connect timeout, "
+        "30 s unless DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT says otherwise, e.g. =5s)",
     )
     p.add_argument("--out", metavar="DIR", help="folder for sweep.csv, sweep.xlsx and sweep.svg (created if missing; default: SPEC's name + '-sweep' here)")
     p.add_argument("--json", action="store_true", help="also print the table as JSON on standard output (columns, units, rows)")

@@ -284,7 +284,7 @@ def _dask(jobs: Sequence[Job], workers: int | None, scheduler: str | None) -> It
     cluster = None
     try:
         if scheduler:
-            client = Client(scheduler, timeout="30s")
+            client = Client(scheduler)  # Dask's own connect timeout (distributed.comm.timeouts.connect, 30 s by default)
         else:
             cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1, processes=True, dashboard_address=None)
             client = Client(cluster)

@@ -138,3 +138,77 @@ def test_one_axis_draws_lines_and_a_status_draws_a_map_of_classes(spec_file):
     classes = sweep_plot(table, "radial_field.status")
     labels = [s.label for s in classes.series]
     assert labels[0] == "ok (5)" and labels[1].startswith("not applicable")
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_the_cli_runs_a_sweep_on_a_separately_started_dask_scheduler_and_worker(spec_file, tmp_path, capsys):
+    """``--executor dask --scheduler ADDRESS``: a scheduler and a worker started as their own processes (``dask scheduler``,
+    ``dask worker``), as on a cluster, give the table of the serial run; an unreachable address is a clear error."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    missing = dask_available()
+    if missing:
+        pytest.skip(missing)
+    spec = spec_file()
+    serial = run_sweep(read_spec(spec), executor="serial")
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    dask = [sys.executable, "-c", "import sys; from dask.__main__ import main; sys.argv[0] = 'dask'; main()"]  # the `dask` command
+    logs = tmp_path / "dask.log"
+    with open(logs, "w", encoding="utf-8") as log:
+        env = dict(os.environ)
+        procs = [subprocess.Popen([*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], stdout=log, stderr=log, env=env)]
+        try:
+            procs.append(
+                subprocess.Popen(
+                    [*dask, "worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard", "--host", "127.0.0.1"],
+                    stdout=log,
+                    stderr=log,
+                    env=env,
+                    cwd=tmp_path,
+                )
+            )
+            from dask.distributed import Client
+
+            deadline = time.monotonic() + 120
+            while True:  # wait until the worker has joined the scheduler
+                try:
+                    with Client(address, timeout="5s") as client:
+                        if client.scheduler_info()["workers"]:
+                            break
+                except OSError:
+                    pass
+                assert time.monotonic() < deadline, logs.read_text()
+                time.sleep(0.5)
+            out = tmp_path / "out"
+            code = main(["sweep", str(spec), "--out", str(out), "--executor", "dask", "--scheduler", address, "--json"])
+            assert code == 0, logs.read_text()
+            doc = json.loads(capsys.readouterr().out)
+            assert doc["complete"] is True and len(doc["rows"]) == 6
+            assert [{k: r[k] for k in doc["columns"]} for r in doc["rows"]] == json.loads(json.dumps(serial.records()))
+        finally:
+            for p in reversed(procs):
+                p.terminate()
+            for p in procs:
+                try:
+                    p.wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+    # the scheduler is gone: the same command is a clear error naming the address, not a traceback
+    import dask
+
+    with dask.config.set({"distributed.comm.timeouts.connect": "2s"}):  # what DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT=2s sets
+        code = main(["sweep", str(spec), "--out", str(tmp_path / "out2"), "--executor", "dask", "--scheduler", address])
+    assert code != 0
+    err = capsys.readouterr().err
+    assert f"--scheduler {address}: cannot reach the Dask scheduler" in err
