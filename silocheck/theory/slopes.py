@@ -11,8 +11,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from scipy.optimize import brentq
-
 from silocheck.theory._domain import angle_open, non_negative, positive
 
 
@@ -287,6 +285,9 @@ def cohesive_slope_max_angle(h: float, c: float, phi: float, gamma: float) -> fl
     target = gamma * h / (2.0 * c)
     if cohesive_slope_height_ratio(90.0, phi) >= target:
         return 90.0
+
+    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
+    from scipy.optimize import brentq
 
     def excess(theta: float) -> float:
         return cohesive_slope_height_ratio(theta, phi) - target

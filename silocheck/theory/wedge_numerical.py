@@ -23,7 +23,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from silocheck.errors import DomainError
 from silocheck.theory._domain import angle_open, kappa_sign, non_negative, positive, wall_friction
@@ -270,6 +269,9 @@ def _golden_refine(w: _Wedge, h: np.ndarray, left: np.ndarray, right: np.ndarray
 
 def _brent_refine(w: _Wedge, h: float, left: float, right: float) -> tuple[float, float]:
     """Bounded Brent maximisation of the objective on [left, right] for one wall height."""
+    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
+    from scipy.optimize import minimize_scalar
+
     hh = np.array([[h]])
 
     def neg(alpha: float) -> float:

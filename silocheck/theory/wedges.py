@@ -23,7 +23,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from silocheck.errors import DomainError, NotApplicable
 from silocheck.theory._domain import angle_open, kappa_sign, non_negative, positive, wall_friction
@@ -806,6 +805,9 @@ def seismic_wedge_force(
     obj = np.where(np.isfinite(obj), obj, -np.inf)
     j = int(np.argmax(obj))
     left, right = (grid[j - 1] if j > 0 else lo), (grid[j + 1] if j + 1 < grid.size else hi)  # the extremum may lie at an end (i = phi)
+
+    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
+    from scipy.optimize import minimize_scalar
 
     def neg(alpha: float) -> float:
         val = -kappa * float(_seismic_force(np.array([alpha]), *args)[0])

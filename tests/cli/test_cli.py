@@ -302,3 +302,20 @@ def test_imperial_results_convert_back_exactly(capsys, tmp_path):
         assert a["unit"] == "psf" and b["unit"] == "kPa"
         assert float(a["value"]) * 0.04788025898 == pytest.approx(float(b["value"]), rel=1e-5, abs=1e-9)
     assert {a["depth"] for a in rows_us} >= {"0", "5", "10", "40"}
+
+
+def test_starting_the_cli_and_loading_the_plugins_does_not_import_scipy():
+    """scipy takes about 1 s to import on the benchmark machine: the CLI, the registry and a retaining-wall run do without it,
+    and the methods that need it import it when they run (docs/performance.md#the-cli-end-to-end)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "import silocheck.cli, silocheck.cli.run, silocheck.cli.text\n"
+        "from silocheck.plugins import load_registry\n"
+        "load_registry()\n"
+        "print(sorted(m for m in sys.modules if m == 'scipy' or m.startswith('scipy.')))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
+    assert out.stdout.strip() == "[]", out.stdout

@@ -9,10 +9,9 @@ characteristic the integration runs in psi instead of X.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.optimize import OptimizeResult, brentq
 
 from silocheck.errors import DomainError, MethodFailed
 from silocheck.theory._domain import angle_open, positive
@@ -34,6 +33,9 @@ from silocheck.theory.bunker_field.equations import (
     x_rhs_plane,
 )
 from silocheck.theory.bunker_field.results import BunkerFieldResult, CentrelineShot
+
+if TYPE_CHECKING:
+    from scipy.optimize import OptimizeResult
 
 MAX_SCAN = 60
 
@@ -135,6 +137,9 @@ def shoot_from_centreline(
         return y[0] - 1.0
 
     reach_wall.terminal = stall  # the stall branch is unbounded: stop at the wall
+    # imported when needed: scipy takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
+    from scipy.integrate import solve_ivp
+
     sol = solve_ivp(
         psi_rhs(shape),
         (t0, chi_stop),
@@ -219,6 +224,9 @@ class Shooter:
 
         singular.terminal = True
         self.shots += 1
+        # imported when needed: scipy takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
+        from scipy.integrate import solve_ivp
+
         sol = solve_ivp(
             rhs,
             (t0, 1.0),
@@ -239,6 +247,9 @@ class Shooter:
         s, kappa = self.s, self.kappa
         t0, y0 = psi_path_start(P0, s, kappa, self.shape, self.r0)
         self.shots += 1
+        # imported when needed: scipy takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
+        from scipy.integrate import solve_ivp
+
         sol = solve_ivp(
             psi_rhs(self.shape),
             (t0, self.wall.chi),
@@ -324,6 +335,9 @@ class Shooter:
             return lo
         if f_hi == 0.0:
             return hi
+        # imported when needed: scipy takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
+        from scipy.optimize import brentq
+
         return brentq(self.residual, lo, hi, xtol=1e-3 * self.rtol * lo, rtol=max(1e-3 * self.rtol, 1e-15), maxiter=200)
 
     # -- the final field ------------------------------------------------------------------

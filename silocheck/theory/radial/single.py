@@ -29,8 +29,6 @@ import math
 import time
 from dataclasses import dataclass
 
-from scipy.optimize import brentq, minimize_scalar
-
 from silocheck.theory.radial import equations as eq
 from silocheck.theory.radial import shooting as sh
 from silocheck.theory.radial.dopri import BUDGET, DONE
@@ -117,6 +115,9 @@ def solve_one(
 
     Shots run at the ODE tolerance ``ode_fraction * rtol``.
     """
+    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
+    from scipy.optimize import brentq, minimize_scalar
+
     shoot = _Shooter(prob, alpha, psi_w, ode_fraction * rtol, deadline)
     lo, hi = prob.q0_range()
     u_bot, u_top = math.log(lo), math.log(hi)
