@@ -155,3 +155,65 @@ def write_bench_pdf(doc: dict[str, Any], path: Path) -> None:
     from silocheck_reports.pdf import write_document_pdf
 
     write_document_pdf(path, "silocheck benchmark: speed against accuracy", f"silocheck {doc.get('silocheck_version', '')}", bench_blocks(doc))
+
+
+#: The keys a bench.json must have to go into a report (what :func:`run_bench` writes).
+BENCH_KEYS = ("silocheck_version", "created", "machine", "quick", "seconds", "scenes", "runs", "markers", "curves")
+
+
+def read_bench(path: str | Path, option: str = "--bench") -> dict[str, Any]:
+    """A bench.json written by ``silocheck bench``, checked before a report uses it.
+
+    Raises
+    ------
+    SceneError
+        The file is missing, is not JSON, or is not a benchmark document (naming the option and what is wrong).
+    """
+    from silocheck.errors import SceneError
+
+    p = Path(path)
+    try:
+        doc = json.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SceneError(f"{option} {p}: no such file (write one with 'silocheck bench --out DIR': DIR/bench.json)") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SceneError(f"{option} {p}: cannot read the file ({exc})") from None
+    except json.JSONDecodeError as exc:
+        raise SceneError(f"{option} {p}: not JSON (line {exc.lineno}: {exc.msg}); give the bench.json of 'silocheck bench'") from None
+    missing = [k for k in BENCH_KEYS if not isinstance(doc, dict) or k not in doc]
+    if missing:
+        raise SceneError(f"{option} {p}: not a benchmark of 'silocheck bench' (no {', '.join(missing)})")
+    return doc
+
+
+def bench_section(doc: dict[str, Any], order: int = 85):
+    """The benchmark as a section of the design reports (``silocheck run --bench``), before the references.
+
+    The chart shows every method of the benchmark; the table keeps the methods of the run. A
+    note says when, on what and by which version the figures were measured, which references
+    are themselves approximate, and that the runtimes are those of the benchmark machine.
+    """
+    from silocheck_reports.model import ReportSection, Table, Text
+
+    def build(ctx) -> list:
+        ran = {r.method for r in ctx.report.results if r.status != "not_applicable"}
+        blocks = bench_blocks(doc)
+        table = blocks[-1]
+        kept = [row for row in table.rows if row[0] in ran] or list(table.rows)
+        scope = "the methods of this run" if len(kept) < len(table.rows) else "every method of the benchmark"
+        version = doc.get("silocheck_version", "")
+        notes = [
+            f"Measured by 'silocheck bench{' --quick' if doc.get('quick') else ''}' on {doc.get('created', '?')} with silocheck {version}; "
+            "runtimes are those of that machine, errors are against the benchmark's references (docs/performance.md).",
+        ]
+        if version and version != __version__:
+            notes.append(f"The benchmark is of silocheck {version}; this report is of silocheck {__version__}: run 'silocheck bench' again.")
+        if doc.get("approximate_references"):
+            notes.append("References that are themselves approximate: " + "; ".join(doc["approximate_references"]) + ".")
+        return [
+            *blocks[:-1],
+            *(Text(n, "note") for n in notes),
+            Table(table.header, kept, caption=f"Median runtime and error, {scope}", sheet="benchmark"),
+        ]
+
+    return ReportSection("benchmark", "Speed against accuracy of the methods", order, build)

@@ -33,6 +33,12 @@ def add_parser(sub) -> None:
     p.add_argument("run", metavar="RUN.json", help="the output of 'silocheck run SCENE --json'")
     p.add_argument("--pdf", metavar="FILE", help="write the PDF calculation report (A4) to FILE")
     p.add_argument("--xlsx", metavar="FILE", help="write the Excel workbook to FILE")
+    p.add_argument(
+        "--bench",
+        metavar="BENCH.json",
+        help="also put the speed-against-accuracy chart of a benchmark in the reports (the bench.json of 'silocheck bench --out DIR'; "
+        "a section before the references, and a sheet 'benchmark' in the workbook)",
+    )
     p.set_defaults(main=main)
 
 
@@ -47,11 +53,14 @@ def main(args) -> int:
     for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx")):
         if target is not None:
             output_path(target, (suffix,), option, example="report")
+    from silocheck.cli.run import _bench_section
+
+    bench = _bench_section(args)
     report = load_run_report(args.run)
     if "recorded_results" in report.hashes:
         print(f"silocheck: warning: {report.warnings[0]}", file=sys.stderr)
     registry = load_registry(args.plugins_dir)
-    for path in write_reports(report, list(registry.report_sections.values()), pdf=args.pdf, xlsx=args.xlsx):
+    for path in write_reports(report, list(registry.report_sections.values()) + bench, pdf=args.pdf, xlsx=args.xlsx):
         print(f"wrote {path}")
     if not report.has_results:
         return EXIT_NO_RESULT

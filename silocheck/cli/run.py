@@ -77,6 +77,12 @@ def add_parser(sub) -> None:
     p.add_argument("--pdf", metavar="FILE", help="also write the PDF calculation report (A4) to FILE")
     p.add_argument("--xlsx", metavar="FILE", help="also write the Excel workbook to FILE")
     p.add_argument(
+        "--bench",
+        metavar="BENCH.json",
+        help="also put the speed-against-accuracy chart of a benchmark in the reports (the bench.json of 'silocheck bench --out DIR'; "
+        "a section before the references, and a sheet 'benchmark' in the workbook)",
+    )
+    p.add_argument(
         "--charts",
         choices=("auto", "yes", "no"),
         default="auto",
@@ -101,6 +107,7 @@ def main(args) -> int:
     for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx"), ("--csv", args.csv, ".csv")):  # before the work
         if target is not None:
             output_path(target, (suffix,), option, example="report")
+    bench = _bench_section(args)  # before the work, like the output paths
     units = args.units if args.units != "auto" else ("imperial" if _scene_writes_imperial(args.scene) else "kpa")
     step = parse_quantity(args.step or ("5 ft" if units == "imperial" else "1 m"), "length", "--step") if (args.table or args.csv) else None
     report = run_scene(scene, registry, methods=methods, progress=progress_printer(args.progress), charts=charts, time_limit=args.time_limit)
@@ -117,11 +124,22 @@ def main(args) -> int:
     if args.pdf or args.xlsx:
         from silocheck_reports import write_reports
 
-        for path in write_reports(report, list(registry.report_sections.values()), pdf=args.pdf, xlsx=args.xlsx):
+        for path in write_reports(report, list(registry.report_sections.values()) + bench, pdf=args.pdf, xlsx=args.xlsx):
             print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
     if not report.has_results:
         return EXIT_NO_RESULT
     return EXIT_CHECK_FAILED if report.failed_checks else EXIT_OK
+
+
+def _bench_section(args) -> list:
+    """The benchmark section that ``--bench`` asks for (empty without it); the file is read and checked here."""
+    if args.bench is None:
+        return []
+    if not (args.pdf or args.xlsx):
+        raise SceneError(f"--bench {args.bench} goes into the reports: give --pdf FILE and/or --xlsx FILE with it")
+    from silocheck.bench import bench_section, read_bench
+
+    return [bench_section(read_bench(args.bench))]
 
 
 def _scene_writes_imperial(scene: str) -> bool:

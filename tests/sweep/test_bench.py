@@ -9,12 +9,15 @@ import csv
 import io
 import json
 import math
+from pathlib import Path
 
 import pytest
 
 from silocheck.bench import CSV_COLUMNS, write_bench
 from silocheck.bench.stability import run_stability, write_stability
 from silocheck.cli import main
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 @pytest.fixture(scope="module")
@@ -58,6 +61,41 @@ def test_the_bench_pdf_holds_the_chart_and_a_row_per_method(quick_bench):
     assert "speed against accuracy" in text and "Median runtime and error of each method" in text
     for m in doc["markers"]:
         assert m["method"] in text
+
+
+def test_the_design_report_includes_the_chart_with_the_methods_of_its_run(quick_bench, tmp_path, capsys):
+    """``silocheck run SCENE --pdf --xlsx --bench bench.json``: a section with the chart, the notes and a row per method that ran."""
+    from openpyxl import load_workbook
+    from pypdf import PdfReader
+
+    pdf, xlsx = tmp_path / "r.pdf", tmp_path / "r.xlsx"
+    bench = quick_bench / "bench.json"
+    assert main(["run", str(EXAMPLES / "retaining_wall.toml"), "--pdf", str(pdf), "--xlsx", str(xlsx), "--bench", str(bench)]) in (0, 1)
+    text = " ".join(" ".join(page.extract_text() for page in PdfReader(pdf).pages).split())
+    assert "Speed against accuracy of the methods" in text and "Median runtime and error, the methods of this run" in text
+    assert "Measured by 'silocheck bench --quick'" in text
+    start = text.index("Median runtime and error, the methods of this run")
+    section = text[start : text.index("Published sources", start)]  # up to the references section
+    assert "coulomb_wedge" in section and "walker_hopper" not in section  # a wall runs no hopper method
+    rows = list(load_workbook(xlsx)["benchmark"].iter_rows(values_only=True))
+    header = rows.index(("method", "runtime [ms]", "error [-]", "scenes", "scenes with an exact reference"))
+    assert "coulomb_wedge" in [r[0] for r in rows[header + 1 :]] and isinstance(rows[header + 1][1], float)
+    # the same section in the report of a saved run
+    capsys.readouterr()
+    main(["run", str(EXAMPLES / "retaining_wall.toml"), "--json"])
+    (tmp_path / "run.json").write_text(capsys.readouterr().out, encoding="utf-8")
+    assert main(["report", str(tmp_path / "run.json"), "--pdf", str(tmp_path / "again.pdf"), "--bench", str(bench)]) in (0, 1)
+    again = " ".join(" ".join(page.extract_text() for page in PdfReader(tmp_path / "again.pdf").pages).split())
+    assert "Median runtime and error, the methods of this run" in again
+    # --bench without a report, or a file that is no benchmark, is a clear error
+    capsys.readouterr()
+    assert main(["run", str(EXAMPLES / "retaining_wall.toml"), "--bench", str(bench)]) == 2
+    assert "give --pdf FILE and/or --xlsx FILE with it" in capsys.readouterr().err
+    (tmp_path / "x.json").write_text('{"runs": []}', encoding="utf-8")
+    assert main(["run", str(EXAMPLES / "retaining_wall.toml"), "--pdf", str(pdf), "--bench", str(tmp_path / "x.json")]) == 2
+    assert "not a benchmark of 'silocheck bench' (no silocheck_version" in capsys.readouterr().err
+    assert main(["run", str(EXAMPLES / "retaining_wall.toml"), "--pdf", str(pdf), "--bench", str(tmp_path / "none.json")]) == 2
+    assert "no such file" in capsys.readouterr().err
 
 
 def test_the_chart_is_the_same_from_the_saved_document(quick_bench, tmp_path):
