@@ -123,8 +123,27 @@ def classify(table: SweepTable) -> dict[str, dict[str, Any]]:
     return out
 
 
+def eta_equals_phi_line(m: MapSpec, phi_ws: list[float]) -> list[tuple[float, float]]:
+    """(alpha, phi_w) where Walters' effective wall angle eta reaches delta: zeta = omega + phi_w + 2 alpha = 90 deg + delta.
+
+    Nedderman (1992), eqs. (5.8.22)-(5.8.23): there c' = tan^2 eta/tan^2 delta = 1 and the
+    distribution factor D has an infinite slope (the passive hopper state walker_hopper uses).
+    """
+    from silocheck.theory.walker import wall_angle_omega
+
+    material = BASES[m.base]["material"]
+    delta = float(material.get("delta", material["internal_friction_angle"]))
+    out = []
+    for phi_w in phi_ws:
+        if 0.0 <= phi_w < delta:
+            alpha = (90.0 + delta - wall_angle_omega(phi_w, delta) - phi_w) / 2.0
+            if 0.0 < alpha < 90.0:
+                out.append((alpha, phi_w))
+    return out
+
+
 def _marks_and_overlays(m: MapSpec, table: SweepTable) -> tuple[list[Series], list[Mark]]:
-    """The hard places drawn on a map: phi_w = phi, delta = 30 deg, the mass-flow limit, Walker's m <= 0."""
+    """The hard places drawn on a map: phi_w = phi, delta = 30 deg, the mass-flow limit, eta -> delta, Walker's m <= 0."""
     series, marks = [], []
     if m.x == "material.internal_friction_angle":
         phis = sorted({r[m.x] for r in table.rows})
@@ -135,6 +154,11 @@ def _marks_and_overlays(m: MapSpec, table: SweepTable) -> tuple[list[Series], li
         limit = sorted({(r["jenike.values.mass_flow_limit"], r[m.y]) for r in table.rows if isinstance(r.get("jenike.values.mass_flow_limit"), float)}, key=lambda p: p[1])
         if limit:
             series.append(Series(limit, "mass-flow limit αc(φw) (jenike)", colour="#1f4e79", width=1.2, dash=()))
+        top = max(r[m.x] for r in table.rows)
+        fine = [0.5 * k for k in range(int(2 * max(r[m.y] for r in table.rows)) + 1)]  # a smooth curve, whatever the map's grid
+        eta = [(a, p) for a, p in eta_equals_phi_line(m, fine) if a <= top]
+        if eta:
+            series.append(Series(eta, "η → φ (ζ = 90° + φ): Walters' D has an infinite slope", colour="#b9770e", width=1.0, dash=(2.0, 2.0)))
     m_le_0 = [(r[m.x], r[m.y]) for r in table.rows if isinstance(r.get("walker_hopper.values.m"), float) and r["walker_hopper.values.m"] <= 0.0]
     if m_le_0:
         series.append(Series(m_le_0, "Walker's m ≤ 0", mode="markers", colour="#7d3c98", marker="diamond", marker_size=5.0))

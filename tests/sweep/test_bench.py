@@ -124,3 +124,19 @@ def test_coarse_stability_maps_have_no_nan_and_no_exception_for_any_method(regis
     assert any("wall is a characteristic" in r for r in radial) and any("mass-flow limit" in r for r in radial)
     paths = write_stability(summary, tables, tmp_path)
     assert (tmp_path / "stability.json").exists() and any(p.name == "stability-cone-alpha-phiw-radial_field.svg" for p in paths)
+
+
+def test_the_eta_line_of_the_hopper_maps_is_where_walters_eta_reaches_delta():
+    """The overlay drawn on the (alpha, phi_w) maps: at each of its points walker_hopper's eta (Nedderman (1992) eq. 5.8.22) equals delta."""
+    from silocheck.bench.stability import BASES, eta_equals_phi_line, maps
+    from silocheck.theory.hoppers import walker_hopper_parameters
+
+    cone = next(m for m in maps(coarse=True) if m.name == "cone-alpha-phiw")
+    delta = BASES["cone"]["material"]["internal_friction_angle"]
+    line = eta_equals_phi_line(cone, [0.0, 10.0, 20.0, 30.0, 40.0, 45.0, 50.0])
+    assert [p for _, p in line] == [0.0, 10.0, 20.0, 30.0, 40.0]  # none for a fully rough wall or beyond it
+    for alpha, phi_w in line:
+        params = walker_hopper_parameters(delta, phi_w, alpha, "conical", 1)
+        assert params.eta == pytest.approx(delta, abs=1e-9) and params.zeta == pytest.approx(90.0 + delta, abs=1e-9)
+        off = walker_hopper_parameters(delta, phi_w, alpha - 2.0, "conical", 1)
+        assert off.eta < delta - 1e-3  # below the line eta is short of delta
