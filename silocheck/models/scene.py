@@ -165,6 +165,23 @@ class Scene(BaseModel):
     run: RunSettings = Field(default_factory=RunSettings, description="Accuracy and time limits of the methods.")
     source_path: str | None = Field(None, description="The scene file this scene was read from, if any.")
 
+    @model_validator(mode="before")
+    @classmethod
+    def _options_accuracy(cls, data: Any) -> Any:
+        """``[options] accuracy = 1e-4`` is the scene-wide accuracy, the same as ``[run] accuracy`` (both in one scene must agree)."""
+        if not isinstance(data, dict) or not isinstance(data.get("options"), dict) or "accuracy" not in data["options"]:
+            return data
+        options = dict(data["options"])
+        given = options.pop("accuracy")
+        if isinstance(given, dict):  # [options.accuracy] would be the options of a method called "accuracy": none exists
+            return data
+        run = data.get("run") if isinstance(data.get("run"), dict) else {}
+        if run.get("accuracy") is not None and run["accuracy"] != given:
+            raise ValueError(
+                f"options.accuracy = {given!r} and run.accuracy = {run['accuracy']!r} disagree: they are the same setting, give it once"
+            )
+        return {**data, "options": options, "run": {**run, "accuracy": given}}
+
     @model_validator(mode="after")
     def _consistent(self) -> Scene:
         if self.bunker is None and self.hopper is None and self.retaining_wall is None:

@@ -186,3 +186,12 @@ def test_janssen_takes_the_material_lateral_pressure_ratio(make_scene, registry)
     assert result.values["K"] == 0.6 and result.values["K_source"] == "material.lateral_pressure_ratio"
     given = make_scene(material={"lateral_pressure_ratio": 0.6}, options={"janssen": {"K": 0.5}})
     assert run_scene(given, registry, methods=["janssen"]).results[0].values["K"] == 0.5  # the option wins
+
+
+def test_options_accuracy_is_the_scene_wide_accuracy(make_scene):
+    """``[options] accuracy = 1e-4`` (the issue's spelling) is ``[run] accuracy``; both at once must agree; out of range is refused."""
+    scene = make_scene(options={"accuracy": 1e-4, "janssen": {}})
+    assert scene.run.accuracy == 1e-4 and "accuracy" not in scene.options and "janssen" in scene.options
+    assert make_scene(options={"accuracy": 1e-5}, run={"accuracy": 1e-5}).run.accuracy == 1e-5
+    assert "options.accuracy = 0.0001 and run.accuracy = 1e-05 disagree" in _error(make_scene, options={"accuracy": 1e-4}, run={"accuracy": 1e-5})
+    assert "run.accuracy = 0.1 is out of range: it must be <= 0.001" in _error(make_scene, options={"accuracy": 0.1})
