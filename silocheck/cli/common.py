@@ -81,3 +81,24 @@ def write_or_print(text: str, output: str | None, suffix: str, example: str, wro
         print(f"wrote {path}{': ' + wrote if wrote else ''}")
     else:
         sys.stdout.write(text)
+
+
+def add_bench_option(p: argparse.ArgumentParser) -> None:
+    """``--bench BENCH.json`` of the commands that write reports (run, report)."""
+    p.add_argument(
+        "--bench",
+        metavar="BENCH.json",
+        help="also put the speed-against-accuracy chart of a benchmark in the reports (the bench.json of 'silocheck bench --out DIR'; "
+        "a section before the references, and a sheet 'benchmark' in the workbook)",
+    )
+
+
+def bench_sections(args) -> list:
+    """The report section ``--bench`` asks for (empty without it); the file is read and checked before any work."""
+    if args.bench is None:
+        return []
+    if not (args.pdf or args.xlsx):
+        raise SceneError(f"--bench {args.bench} goes into the reports: give --pdf FILE and/or --xlsx FILE with it")
+    from silocheck.bench import bench_section, read_bench
+
+    return [bench_section(read_bench(args.bench))]

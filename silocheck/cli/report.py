@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from silocheck.cli.common import EXIT_CHECK_FAILED, EXIT_NO_RESULT, EXIT_OK, common_options, output_path
+from silocheck.cli.common import EXIT_CHECK_FAILED, EXIT_NO_RESULT, EXIT_OK, add_bench_option, bench_sections, common_options, output_path
 from silocheck.plugins import load_registry
 
 EPILOG = """\
@@ -33,12 +33,7 @@ def add_parser(sub) -> None:
     p.add_argument("run", metavar="RUN.json", help="the output of 'silocheck run SCENE --json'")
     p.add_argument("--pdf", metavar="FILE", help="write the PDF calculation report (A4) to FILE")
     p.add_argument("--xlsx", metavar="FILE", help="write the Excel workbook to FILE")
-    p.add_argument(
-        "--bench",
-        metavar="BENCH.json",
-        help="also put the speed-against-accuracy chart of a benchmark in the reports (the bench.json of 'silocheck bench --out DIR'; "
-        "a section before the references, and a sheet 'benchmark' in the workbook)",
-    )
+    add_bench_option(p)
     p.set_defaults(main=main)
 
 
@@ -53,9 +48,7 @@ def main(args) -> int:
     for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx")):
         if target is not None:
             output_path(target, (suffix,), option, example="report")
-    from silocheck.cli.run import _bench_section
-
-    bench = _bench_section(args)
+    bench = bench_sections(args)
     report = load_run_report(args.run)
     if "recorded_results" in report.hashes:
         print(f"silocheck: warning: {report.warnings[0]}", file=sys.stderr)

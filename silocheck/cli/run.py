@@ -10,7 +10,17 @@ import math
 import sys
 from pathlib import Path
 
-from silocheck.cli.common import EXIT_CHECK_FAILED, EXIT_NO_RESULT, EXIT_OK, common_options, output_path, progress_printer, write_text
+from silocheck.cli.common import (
+    EXIT_CHECK_FAILED,
+    EXIT_NO_RESULT,
+    EXIT_OK,
+    add_bench_option,
+    bench_sections,
+    common_options,
+    output_path,
+    progress_printer,
+    write_text,
+)
 from silocheck.cli.text import render
 from silocheck.errors import SceneError
 from silocheck.models.scene import MAX_TIME_LIMIT
@@ -76,12 +86,7 @@ def add_parser(sub) -> None:
     )
     p.add_argument("--pdf", metavar="FILE", help="also write the PDF calculation report (A4) to FILE")
     p.add_argument("--xlsx", metavar="FILE", help="also write the Excel workbook to FILE")
-    p.add_argument(
-        "--bench",
-        metavar="BENCH.json",
-        help="also put the speed-against-accuracy chart of a benchmark in the reports (the bench.json of 'silocheck bench --out DIR'; "
-        "a section before the references, and a sheet 'benchmark' in the workbook)",
-    )
+    add_bench_option(p)
     p.add_argument(
         "--charts",
         choices=("auto", "yes", "no"),
@@ -107,7 +112,7 @@ def main(args) -> int:
     for option, target, suffix in (("--pdf", args.pdf, ".pdf"), ("--xlsx", args.xlsx, ".xlsx"), ("--csv", args.csv, ".csv")):  # before the work
         if target is not None:
             output_path(target, (suffix,), option, example="report")
-    bench = _bench_section(args)  # before the work, like the output paths
+    bench = bench_sections(args)  # before the work, like the output paths
     units = args.units if args.units != "auto" else ("imperial" if _scene_writes_imperial(args.scene) else "kpa")
     step = parse_quantity(args.step or ("5 ft" if units == "imperial" else "1 m"), "length", "--step") if (args.table or args.csv) else None
     report = run_scene(scene, registry, methods=methods, progress=progress_printer(args.progress), charts=charts, time_limit=args.time_limit)
@@ -129,17 +134,6 @@ def main(args) -> int:
     if not report.has_results:
         return EXIT_NO_RESULT
     return EXIT_CHECK_FAILED if report.failed_checks else EXIT_OK
-
-
-def _bench_section(args) -> list:
-    """The benchmark section that ``--bench`` asks for (empty without it); the file is read and checked here."""
-    if args.bench is None:
-        return []
-    if not (args.pdf or args.xlsx):
-        raise SceneError(f"--bench {args.bench} goes into the reports: give --pdf FILE and/or --xlsx FILE with it")
-    from silocheck.bench import bench_section, read_bench
-
-    return [bench_section(read_bench(args.bench))]
 
 
 def _scene_writes_imperial(scene: str) -> bool:
