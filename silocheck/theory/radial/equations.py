@@ -161,23 +161,39 @@ def make_log_rhs_scalar(shape: str, s: float, kappa: int):
 
     Returns ``(rhs(x, q, psi) -> (dq/dx, dpsi/dx), leave(q, psi) -> status)``. Where the
     determinant vanishes the derivatives are inf/NaN; the integrator rejects that step.
+
+    ``rhs`` is called six times a step by :func:`scalar.integrate_one`, so there is one closure
+    per shape, with the constant products (4 s, 3 s) taken out; that changes no rounding (4.0 *
+    s * c2 is (4 s) c2 evaluated left to right), and every other operation is that of
+    :func:`make_log_rhs`, in its order.
     """
-    cone = shape == "conical"
     ks = kappa * s
+    s4, s3 = 4.0 * s, 3.0 * s
     inf = math.inf
     exp, cos, sin = math.exp, math.cos, math.sin
+    q_floor, eps = Q_FLOOR, SINGULAR_EPS
+    nonpositive, singular, running = NONPOSITIVE, SINGULAR, RUNNING
 
-    def rhs(x: float, q: float, psi: float) -> tuple[float, float]:
+    def rhs_cone(x: float, q: float, psi: float) -> tuple[float, float]:
         th = exp(x)
-        c2, s2 = cos(2.0 * psi), sin(2.0 * psi)
-        cth, sth = cos(th), sin(th)
-        if cone:
-            cot = cth / sth
-            c = q * (1.0 + 4.0 * s * c2 - ks + s * s2 * cot) + cth
-            f = q * (s * (4.0 * s2 - c2 * cot) - ks * cot) - sth
-        else:
-            c = q * (1.0 + 3.0 * s * c2) + cth
-            f = 3.0 * q * s * s2 - sth
+        two = 2.0 * psi
+        c2, s2 = cos(two), sin(two)
+        cth = cos(th)
+        cot = cth / sin(th)
+        c = q * (1.0 + s4 * c2 - ks + s * s2 * cot) + cth
+        f = q * (s * (4.0 * s2 - c2 * cot) - ks * cot) - sin(th)
+        den = s - c2
+        if den == 0.0 or q == 0.0:
+            return inf, inf
+        g = th / den
+        return g * (c2 * f - s2 * c), g * (c * (1.0 - s * c2) - s * s2 * f) / (2.0 * q * s)
+
+    def rhs_wedge(x: float, q: float, psi: float) -> tuple[float, float]:
+        th = exp(x)
+        two = 2.0 * psi
+        c2, s2 = cos(two), sin(two)
+        c = q * (1.0 + s3 * c2) + cos(th)
+        f = 3.0 * q * s * s2 - sin(th)
         den = s - c2
         if den == 0.0 or q == 0.0:
             return inf, inf
@@ -185,13 +201,13 @@ def make_log_rhs_scalar(shape: str, s: float, kappa: int):
         return g * (c2 * f - s2 * c), g * (c * (1.0 - s * c2) - s * s2 * f) / (2.0 * q * s)
 
     def leave(q: float, psi: float) -> int:
-        if q <= Q_FLOOR:
-            return NONPOSITIVE
-        if kappa * (s - cos(2.0 * psi)) <= SINGULAR_EPS:
-            return SINGULAR
-        return RUNNING
+        if q <= q_floor:
+            return nonpositive
+        if kappa * (s - cos(2.0 * psi)) <= eps:
+            return singular
+        return running
 
-    return rhs, leave
+    return (rhs_cone if shape == "conical" else rhs_wedge), leave
 
 
 def make_fold_scalar(shape: str, s: float, kappa: int) -> Fold:

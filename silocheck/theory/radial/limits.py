@@ -35,6 +35,8 @@ from silocheck.theory._domain import angle_open, wall_friction
 from silocheck.theory.outcome import Outcome
 from silocheck.theory.radial import equations as eq
 from silocheck.theory.radial import shooting as sh
+from silocheck.theory.radial.dopri import DONE
+from silocheck.theory.radial.scalar import integrate_one
 
 TAG_CONE = "[reconstructed]"
 #: below this delta the small-q0 conical fields reach the singular set (the q0 -> 0 field
@@ -345,102 +347,337 @@ def _gravity_free_conical(prob: sh.Problem, phi_w: np.ndarray, psi_w: np.ndarray
 
 
 #: the fast single-limit path (delta >= 30 deg, :func:`_fast_limit`): rows of its coarse scan over
-#: q0, the ODE tolerance of that scan and of the first Newton steps, and its most iterations
+#: q0, the ODE tolerance of the scan and of the loose level, the error of M the loose level aims
+#: at, and the most iterations (most of them cost no shot: only alpha moved)
 _FAST_ROWS = 8
 _FAST_SCAN_TOL = 1e-5
-_FAST_LOOSE_TOL = 1e-6
-_FAST_ITER = 12
+_FAST_LOOSE_M = 1e-6
+_FAST_ITER = 40
+#: the scan stops at a row this many ODE tolerances below the best
+_FAST_DROP = 10.0
+#: the stencil width in u = ln q0 at ODE tolerance tol is _FAST_WIDTH sqrt(tol): wide enough
+#: that the ODE error does not swamp the curvature of psi in u
+_FAST_WIDTH = 30.0
+#: a vertex closer than this fraction of the stencil width to a sample adds no shot there
+_FAST_MIN_GAP = 0.1
+#: a bracket at most this many stencil widths wide has a vertex the cubic term hardly moves
+_FAST_NARROW = 8.0
+#: ratio of the two sides of a bracket beyond which the next trajectory goes into the long one
+_FAST_SKEW = 2.0
+#: a bracket whose cubic error of M (:func:`_fast_cubic`) is below this fraction of the aim is
+#: narrow enough too, as long as the four samples of that estimate lie within _FAST_CUBIC_SPAN in u
+_FAST_CUBIC = 0.1
+_FAST_CUBIC_SPAN = 1.0
+
+
+class _FastGiveUp(Exception):
+    """The fast path met something it does not expect (a trajectory that ends early): the family search answers."""
+
+
+@dataclass
+class _Sample:
+    """One trajectory of the fast path: u = ln q0, its ODE tolerance, and its state (x = ln theta,
+    q, psi) at the base stop (below every alpha the path visits) and at the last alpha reached."""
+
+    u: float
+    tol: float
+    base: tuple[float, float, float]
+    last: tuple[float, float, float]
+
+
+def _fast_shoot(prob: sh.Problem, us: list[float], a_lo: float, tol: float, deadline: float | None) -> list[_Sample | None]:
+    """Trajectories at q0 = exp(u), shot from the axis to the base stop a_lo [rad] (None where one ends early)."""
+    run = sh.shoot(prob, np.exp(us), np.full((len(us), 1), a_lo), np.full(len(us), tol), deadline, sh.FAMILY_ROW_STEPS)
+    if run.deadline_hit:
+        raise _FastGiveUp
+    x = math.log(a_lo)
+    out: list[_Sample | None] = []
+    for i, u in enumerate(us):
+        state = (x, float(run.y_out[i, 0, 0]), float(run.y_out[i, 0, 1]))
+        out.append(_Sample(float(u), tol, state, state) if run.status[i] == DONE else None)
+    return out
+
+
+def _fast_psi(model: tuple, smp: _Sample, alpha: float, deadline: float | None) -> tuple[float, float] | None:
+    """(psi, d psi/d theta) of a sample at alpha [rad], by continuing its trajectory there (None if it ends first).
+
+    The trajectory goes on from its last state, or from the base stop when alpha lies below
+    that: a step or two instead of a new shot from the axis, so that a move of alpha alone
+    costs no shot. The slope is the field equations' at the stop
+    (silocheck docs/theory/exact_fields.md#field-equations).
+    """
+    rhs, leave, fold = model
+    x = math.log(alpha)
+    x0, q, psi = smp.last if smp.last[0] <= x else smp.base
+    if x != x0:
+        run = integrate_one(rhs, leave, x0, q, psi, [x], smp.tol, sh._ATOL_Q, max_steps=sh.SHOT_STEPS, deadline=deadline, fold=fold)
+        if run.status != DONE or run.deadline_hit:
+            return None
+        q, psi = float(run.y_out[0][0]), float(run.y_out[0][1])
+        smp.last = (x, q, psi)
+    return psi, rhs(x, q, psi)[1] / alpha
+
+
+def _fast_bracket(model: tuple, samples: list[_Sample], i: int, alpha: float, deadline: float | None):
+    """The best sample at alpha near index i and its two neighbours in u: (index of the best, [(u, psi, d)] * 3).
+
+    Only the samples next to i are brought to alpha; the window moves while a neighbour is
+    higher. Where the highest lies at an end of ``samples`` (sorted by u) the triple is that
+    end and its two neighbours, and the index that of the end: no bracket.
+    """
+    n = len(samples)
+    vals: dict[int, tuple[float, float]] = {}
+
+    def psi(j: int) -> float:
+        if j not in vals:
+            v = _fast_psi(model, samples[j], alpha, deadline)
+            if v is None:
+                raise _FastGiveUp
+            vals[j] = v
+        return vals[j][0]
+
+    i = min(max(i, 1), n - 2)
+    while True:
+        if psi(i - 1) > psi(i) and i > 1:
+            i -= 1
+        elif psi(i + 1) > psi(i) and i < n - 2:
+            i += 1
+        else:
+            tri = [(samples[j].u, *vals[j]) for j in (i - 1, i, i + 1)]
+            best = i - 1 if psi(i - 1) > psi(i) else i + 1 if psi(i + 1) > psi(i) else i
+            return best, tri
+
+
+def _fast_vertex(tri: list[tuple[float, float, float]], reach: float) -> tuple[float, float, float, float]:
+    """Vertex of the quadratic through three samples, kept within ``reach`` (in u) of the highest.
+
+    Returns (u there, M = psi there, d psi/d theta there from the quadratic through the three
+    slopes, c = half the second derivative of psi in u there). Where the middle sample is the
+    highest, the quadratic is in q0 = exp(u) (psi is a smooth function of q0 down to the q0 -> 0
+    field of the closed form, so that near a maximum at small q0 a quadratic in q0 fits where
+    one in ln q0 does not) and its vertex lies between the outer two; else (no bracket) it is
+    in u and the vertex is the point ``reach`` beyond the highest end unless the quadratic
+    turns before.
+    """
+    (u0, p0, d0), (u1, p1, d1), (u2, p2, d2) = tri
+    bracket = p1 >= p0 and p1 >= p2
+    w0, w1, w2 = (math.exp(u0), math.exp(u1), math.exp(u2)) if bracket else (u0, u1, u2)
+    f01, f12 = (p1 - p0) / (w1 - w0), (p2 - p1) / (w2 - w1)
+    c = (f12 - f01) / (w2 - w0)
+    if bracket:
+        wv = w1 if c == 0.0 else 0.5 * (w0 + w1) - f01 / (2.0 * c)
+        v = math.log(wv)
+    else:
+        top = u0 if p0 > p2 else u2
+        v = top + (reach if top == u2 else -reach)
+        if c < 0.0:
+            v = min(max(0.5 * (u0 + u1) - f01 / (2.0 * c), top - reach), top + reach)
+        wv = v
+    g01, g12 = (d1 - d0) / (w1 - w0), (d2 - d1) / (w2 - w1)
+    cd = (g12 - g01) / (w2 - w0)
+    big_m = p0 + f01 * (wv - w0) + c * (wv - w0) * (wv - w1)
+    scale = wv * wv if bracket else 1.0  # d2psi/du2 = q0^2 d2psi/dq0^2 where dpsi/dq0 = 0
+    return v, big_m, d0 + g01 * (wv - w0) + cd * (wv - w0) * (wv - w1), c * scale
+
+
+def _fast_next(tri: list[tuple[float, float, float]], v: float, gap: float, h_min: float, last_move: float) -> float:
+    """Where the next trajectory of a bracket goes: the vertex v, or into the long side.
+
+    Successive parabolas alone can keep a far point for ever and converge only linearly from
+    one side. Where one side of the bracket is over _FAST_SKEW times the other, v does not lie
+    on it and the parabolic step has not shrunk to below half the last move (``last_move``,
+    from the best sample then to the trajectory shot), or where v sits on a sample (``gap``
+    below _FAST_MIN_GAP h_min) while the bracket is still too wide, the trajectory goes a third
+    of the way into the long side instead (the safeguard of Brent's method, with its
+    golden-section step).
+    """
+    (u0, _, _), (u1, _, _), (u2, _, _) = tri
+    left, right = u1 - u0, u2 - u1
+    on_sample = gap <= _FAST_MIN_GAP * h_min
+    stalled = abs(v - u1) >= 0.5 * last_move
+    if right >= left and (on_sample or (right > _FAST_SKEW * left and v <= u1 + left and stalled)):
+        return u1 + right / 3.0
+    if left > right and (on_sample or (left > _FAST_SKEW * right and v >= u1 - right and stalled)):
+        return u1 - left / 3.0
+    return v
+
+
+def _fast_cubic(model: tuple, samples: list[_Sample], best: int, tri, v: float, alpha: float, deadline: float | None) -> float:
+    """Error of M from the cubic term of psi in q0, estimated with a fourth sample next to the bracket.
+
+    With k the third divided difference in w = q0 through the four samples, the quadratic
+    through the bracket (w0, w1, w2) misses the slope at w1 by k (w1 - w0)(w1 - w2), which
+    moves the vertex by that over 2 |c| and M by its square times |c|, and misses psi at the
+    vertex by k (v - w0)(v - w1)(v - w2). Returns inf without a fourth sample, or where the four
+    span more than _FAST_CUBIC_SPAN in u (there the next terms are not smaller).
+    """
+    j = best - 2 if best >= 2 and (best + 2 >= len(samples) or samples[best + 1].u - samples[best - 2].u < samples[best + 2].u - samples[best - 1].u) else best + 2
+    if not 0 <= j < len(samples) or max(tri[2][0], samples[j].u) - min(tri[0][0], samples[j].u) > _FAST_CUBIC_SPAN:
+        return math.inf
+    val = _fast_psi(model, samples[j], alpha, deadline)
+    if val is None:
+        raise _FastGiveUp
+    pts = sorted([(math.exp(u), p) for u, p, _ in tri] + [(math.exp(samples[j].u), val[0])])
+    (w0, p0), (w1, p1), (w2, p2), (w3, p3) = pts
+    f01, f12, f23 = (p1 - p0) / (w1 - w0), (p2 - p1) / (w2 - w1), (p3 - p2) / (w3 - w2)
+    c012, c123 = (f12 - f01) / (w2 - w0), (f23 - f12) / (w3 - w1)
+    k = (c123 - c012) / (w3 - w0)
+    (a, _, _), (b, _, _), (e, _, _) = tri
+    wa, wb, we, wv = math.exp(a), math.exp(b), math.exp(e), math.exp(v)
+    c = c012 if j > best else c123
+    if c >= 0.0:
+        return math.inf
+    slope = k * (wb - wa) * (wb - we)
+    return slope * slope / (4.0 * -c) + abs(k * (wv - wa) * (wv - wb) * (wv - we))
+
+
+def _fast_converged(tri, bracket: bool, v: float, c: float, gap: float, h_min: float, aim: float, cubic: float) -> tuple[str, float]:
+    """Whether the maximiser in u is known well enough at this level that M is to ``aim``, and M's error.
+
+    Returns ("flat", |c| du^2) where psi is flat across the bracket (du the distance from the
+    vertex v to its far end, |c| du^2 < aim: no u in it changes M by aim, but neither is the
+    maximiser located); ("narrow", |c| gap^2) where the bracket is at most _FAST_NARROW stencil
+    widths h_min wide (so that the cubic term hardly moves the vertex) and the vertex lies on
+    a sample (``gap`` below _FAST_MIN_GAP h_min) or within sqrt(aim/|c|) of one; else ("",
+    |c| gap^2), also without a bracket (the highest sample at an end).
+    """
+    err = abs(c) * gap * gap
+    if not bracket:
+        return "", err
+    far = max(v - tri[0][0], tri[2][0] - v)  # the maximiser lies in the bracket, at most this far from v
+    if abs(c) * far * far < aim:
+        return "flat", abs(c) * far * far
+    if (tri[2][0] - tri[0][0] <= _FAST_NARROW * h_min or cubic < _FAST_CUBIC * aim) and (err < aim or gap <= _FAST_MIN_GAP * h_min):
+        return "narrow", err
+    return "", err
+
+
+def _fast_scan(prob: sh.Problem, model: tuple, a_lo: float, alpha: float, tol: float, deadline: float | None):
+    """Coarse scan over u = ln q0 at alpha: up to _FAST_ROWS trajectories over the whole q0 range.
+
+    The rows are shot from the top of the range down (the rows at small q0 cost the most
+    steps), and the scan stops at the first row that lies clearly (_FAST_DROP tol) below the
+    best so far, once the best is not the top row: the maximum is then bracketed. Returns (the
+    samples, sorted by u, index of the best, rows shot) or None where a row ends early (or
+    before alpha) before the maximum is bracketed, or the best is at an end.
+    """
+    lo, hi = prob.q0_range()
+    us = np.linspace(math.log(lo), math.log(hi), _FAST_ROWS).tolist()[::-1]
+    rows: list[_Sample] = []
+    vals: list[float] = []
+    n_shot = 0
+    for u in us:
+        row = _fast_shoot(prob, [u], a_lo, tol, deadline)[0]
+        n_shot += 1
+        val = None if row is None else _fast_psi(model, row, alpha, deadline)
+        if val is None:
+            break  # the rows below end early too (the small-q0 fields reach the singular set)
+        rows.append(row)
+        vals.append(val[0])
+        k = max(range(len(vals)), key=vals.__getitem__)
+        if 0 < k < len(vals) - 1 and vals[-1] < vals[k] - _FAST_DROP * tol:
+            break
+    k = max(range(len(vals)), key=vals.__getitem__) if vals else 0
+    if k in (0, len(vals) - 1):
+        return None
+    return rows[::-1], len(vals) - 1 - k, n_shot
 
 
 def _fast_limit(prob: sh.Problem, psi_w: float, theta_c: float, rtol: float, deadline: float | None):
-    """One conical existence limit by Newton's method on (alpha, ln q0) at once, from the closed form.
+    """One conical existence limit from the closed form: Newton in alpha, successive parabolas in ln q0.
 
-    The limit is where M(alpha) = max over q0 of psi(alpha; q0) = psi_w. A coarse scan over u =
-    ln q0 at alpha = theta_c + 0.5 deg (the limit lies 0-1.2 deg above the closed form for
-    delta >= 30 deg) finds the maximising u. Each iteration then shoots three trajectories at
-    u - h, u, u + h to alpha: a quadratic in u through them gives the maximiser (a Newton step
-    in u, kept within 2 h) and M, and the slopes d psi/d theta at the stop (the field
-    equations there, no extra shot) give dM/dalpha (the envelope theorem: the slope at the
-    maximiser), so alpha takes a Newton step on M(alpha) = psi_w. h shrinks with the steps;
-    the first steps run at a looser ODE tolerance, the last ones at ODE_FRACTION * rtol. It
-    stops when the alpha step is below rtol [rad] and the error of M from the maximiser's
-    position (c du^2) below the ODE tolerance. Returns (alpha_c [deg], q0, accuracy [deg],
-    shots), or None where the structure is not the expected one (no interior maximum, a shot
-    that ends early, M not falling with alpha, no convergence, a result outside the window
-    theta_c - 0.5 .. theta_c + 2.5 deg): the family search then answers.
+    The limit is where M(alpha) = max over q0 of psi(alpha; q0) = psi_w. Every trajectory is
+    shot once from the axis to a base stop at theta_c - 0.5 deg (the limit lies 0-1.2 deg above
+    the closed form for delta >= 30 deg) and then continued to each alpha the iteration visits
+    (:func:`_fast_psi`, a step or two), so that moving alpha costs no shot. A coarse scan over u
+    = ln q0 at alpha = theta_c + 0.5 deg, from large q0 down, brackets the maximiser
+    (:func:`_fast_scan`). Each iteration brings the best sample and its neighbours to alpha;
+    the quadratic through them (:func:`_fast_vertex`) gives the maximiser, M and (from the
+    slopes d psi/d theta at the stop, the field equations there) dM/dalpha by the envelope
+    theorem, and alpha takes a Newton step on M(alpha) = psi_w. A new trajectory is shot
+    (:func:`_fast_next`: successive parabolic interpolation, safeguarded) until M is known to
+    the level's aim (:func:`_fast_converged`). The first level runs at ODE tolerance
+    _FAST_SCAN_TOL with the scan's rows and aims at _FAST_LOOSE_M, the last at ODE_FRACTION *
+    rtol and aims at that: it starts from three new trajectories around the loose maximiser,
+    at most _FAST_NARROW stencil widths _FAST_WIDTH sqrt(tol) wide (widened outwards where
+    they do not bracket it), or, where psi was flat across the loose bracket (the loose level
+    does not see the maximum), across that whole bracket. It stops when u has converged at
+    the last level and the alpha step is below rtol [rad]. Returns (alpha_c [deg], q0,
+    accuracy [deg], shots), or None where the structure is not the expected one (no interior
+    maximum in the scan, a trajectory that ends early, M not falling with alpha, no
+    convergence, a result outside theta_c - 0.5 .. theta_c + 2.5 deg): the family search then
+    answers.
     """
+    try:
+        return _fast_newton(prob, psi_w, theta_c, rtol, deadline)
+    except _FastGiveUp:
+        return None
+
+
+def _fast_newton(prob: sh.Problem, psi_w: float, theta_c: float, rtol: float, deadline: float | None):
+    """The iteration of :func:`_fast_limit` (raises _FastGiveUp where a trajectory ends early)."""
     rtol_ode = sh.ODE_FRACTION * rtol
-    lo, hi = prob.q0_range()
-    u = np.linspace(math.log(lo), math.log(hi), _FAST_ROWS)
-    du = float(u[1] - u[0])
-    alpha = math.radians(theta_c + 0.5)
-    scan = sh.shoot(prob, np.exp(u), np.full((u.size, 1), alpha), np.full(u.size, max(rtol_ode, _FAST_SCAN_TOL)), deadline, sh.FAMILY_ROW_STEPS)
-    shots = u.size
-    valid = scan.status == sh.DONE
-    if scan.deadline_hit or not np.any(valid):
-        return None
-    psi = np.where(valid, scan.y_out[:, 0, 1], -np.inf)
-    k = int(np.argmax(psi))
-    if k == 0 or k == u.size - 1 or not (valid[k - 1] and valid[k + 1]):
-        return None
-    den = psi[k - 1] - 2.0 * psi[k] + psi[k + 1]
-    uc = float(u[k] + (0.5 * du * (psi[k - 1] - psi[k + 1]) / den if den < 0.0 else 0.0))
-    h = 0.15 * du
-    rhs, _ = eq.make_log_rhs_scalar(prob.shape, prob.s, prob.kappa)
     xtol = max(rtol, 1e-9)
-    tol = max(rtol_ode, _FAST_LOOSE_TOL)
-    step_a = math.inf
-    err_m = math.inf
+    a_lo = math.radians(max(theta_c - 0.5, 0.5 * theta_c))  # the base stop, above the axis
+    alpha = math.radians(theta_c + 0.5)
+    model = sh.scalar_model(prob)
+    tol = max(rtol_ode, _FAST_SCAN_TOL)
+    scan = _fast_scan(prob, model, a_lo, alpha, tol, deadline)
+    if scan is None:
+        return None
+    samples, best, shots = scan
+    last = tol == rtol_ode  # the scan's level is the last one
+    aim = rtol_ode if last else _FAST_LOOSE_M
+    step_a = err_m = math.inf
+    last_move = 0.0
     for _ in range(_FAST_ITER):
-        if tol == rtol_ode and err_m < 0.01 * rtol_ode:
-            # the maximiser is known well enough that M is psi at it: Newton on alpha alone, one shot a step
-            run = sh.shoot(prob, np.exp([uc]), np.full((1, 1), alpha), np.full(1, tol), deadline)
-            shots += 1
-            if run.deadline_hit or run.status[0] != sh.DONE:
-                return None
-            d = rhs(math.log(alpha), float(run.y_out[0, 0, 0]), float(run.y_out[0, 0, 1]))[1] / alpha
-            if not (math.isfinite(d) and d < 0.0):
-                return None
-            step_a = max(min((psi_w - float(run.y_out[0, 0, 1])) / d, 0.02), -0.02)
-            alpha += step_a
-            if abs(step_a) < xtol:
-                break
-            continue
-        run = sh.shoot(prob, np.exp([uc - h, uc, uc + h]), np.full((3, 1), alpha), np.full(3, tol), deadline)
-        shots += 3
-        if run.deadline_hit or not np.all(run.status == sh.DONE):
-            return None
-        p, q = run.y_out[:, 0, 1], run.y_out[:, 0, 0]
-        x = math.log(alpha)
-        dpsi = [rhs(x, float(q[i]), float(p[i]))[1] / alpha for i in range(3)]  # d psi/d theta at the stop
-        b = (p[2] - p[0]) / (2.0 * h)
-        c = (p[2] - 2.0 * p[1] + p[0]) / (2.0 * h * h)
-        if c < 0.0:
-            step_u = max(min(-b / (2.0 * c), 2.0 * h), -2.0 * h)  # the vertex, at most 2 h away
-        else:
-            step_u = 2.0 * h if p[2] > p[0] else -2.0 * h
-        big_m = p[1] + b * step_u + c * step_u * step_u
-        t = step_u / h
-        d = dpsi[1] + 0.5 * t * (dpsi[2] - dpsi[0])  # the slope at the maximiser
+        h_min = _FAST_WIDTH * math.sqrt(tol)
+        best, tri = _fast_bracket(model, samples, best, alpha, deadline)
+        bracket = tri[1][0] == samples[best].u
+        if not bracket and not last:
+            return None  # the loose maximiser lies at an end of the scan's rows
+        v, big_m, d, c = _fast_vertex(tri, 2.0 * (tri[2][0] - tri[0][0]))
         if not (math.isfinite(d) and d < 0.0 and math.isfinite(big_m)):
             return None
+        gap = min(abs(v - s.u) for s in samples)
+        cubic = _fast_cubic(model, samples, best, tri, v, alpha, deadline) if bracket else math.inf
+        conv, err_m = _fast_converged(tri, bracket, v, c, gap, h_min, aim, cubic)
         step_a = max(min((psi_w - big_m) / d, 0.02), -0.02)  # Newton on M(alpha) = psi_w, at most about 1 deg
         alpha += step_a
-        uc += step_u
-        err_m = abs(c) * step_u * step_u  # error of M from the maximiser's position
-        if tol == rtol_ode and abs(step_a) < xtol and err_m < rtol_ode:
-            break
-        if abs(step_a) < 1e-4 and err_m < 1e-6:
-            tol = rtol_ode
-        # the stencil follows the steps, but stays wide enough that the ODE error does not swamp c
-        h_min = 30.0 * math.sqrt(tol)
-        h = min(2.0 * h, 0.15 * du) if abs(step_u) >= 2.0 * h else max(min(h, abs(step_u)), h_min)
+        if alpha < a_lo:
+            return None
+        if not conv:
+            u_new = _fast_next(tri, v, gap, h_min, last_move) if bracket else v
+            last_move = abs(u_new - tri[1][0])
+            new = _fast_shoot(prob, [u_new], a_lo, tol, deadline)[0]
+            shots += 1
+            if new is None:
+                return None
+            samples = sorted([*samples, new], key=lambda s: s.u)
+            best = samples.index(new)
+            continue
+        if last:
+            if abs(step_a) < xtol:
+                break
+        elif abs(step_a) < 1e-4:
+            tol, aim, last = rtol_ode, rtol_ode, True
+            if conv == "flat":  # the loose level cannot locate the maximum: the whole loose bracket, centred on v
+                far = max(v - tri[0][0], tri[2][0] - v)
+                us = [v - far, v, v + far]
+            else:  # the loose maximiser, in a stencil narrow at once
+                h = min(h_min, 0.4 * _FAST_NARROW * _FAST_WIDTH * math.sqrt(tol))
+                us = [v - h, v, v + h]
+            samples = _fast_shoot(prob, us, a_lo, tol, deadline)
+            shots += 3
+            if any(s is None for s in samples):
+                return None
+            best, last_move = 1, 0.0
     else:
         return None
     alpha_c = math.degrees(alpha)
     if not (theta_c - 0.5 <= alpha_c <= theta_c + 2.5):
         return None
-    return alpha_c, math.exp(uc), math.degrees(abs(step_a) + err_m + 10.0 * rtol_ode), shots
+    return alpha_c, math.exp(v), math.degrees(abs(step_a) + err_m + 10.0 * rtol_ode), shots
 
 
 def conical_limit_values(delta: float, phi_w: np.ndarray, rtol: float = 1e-7, deadline: float | None = None) -> LimitValues:
@@ -451,7 +688,8 @@ def conical_limit_values(delta: float, phi_w: np.ndarray, rtol: float = 1e-7, de
     iteration on alpha then polishes alpha_c, each step evaluating M with a local family of
     seven shots around the maximising q0 (:func:`_family_limit_values`). For delta >= 30 deg
     and up to _FAST_MAX walls, each limit is instead found from the closed form by Newton's
-    method on (alpha, ln q0) at once (:func:`_fast_limit`, about 20 shots instead of 40-60),
+    method in alpha and successive parabolas in ln q0 (:func:`_fast_limit`, 10-15 shots
+    instead of 40-60),
     with the family path where that gives way. For 5 sin delta <= 1 (delta <= 11.54 deg) the
     bound is the other end of the range of psi(alpha; q0), the gravity-free field
     (:func:`_gravity_free_conical`).
@@ -467,7 +705,7 @@ def conical_limit_values(delta: float, phi_w: np.ndarray, rtol: float = 1e-7, de
     return _family_limit_values(prob, phi_w, psi_w, rtol, deadline)
 
 
-#: at most this many phi_w go through the fast single-limit path (:func:`_fast_limit`, about 20
+#: at most this many phi_w go through the fast single-limit path (:func:`_fast_limit`, 10-15
 #: shots each); more share one family (:func:`_limit_family`)
 _FAST_MAX = 8
 

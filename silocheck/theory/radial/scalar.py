@@ -5,7 +5,8 @@ Hairer, Norsett & Wanner (1993), sections II.4-II.5 (the pair of
 field equations written with psi as the independent variable.
 
 For one or a few trajectories numpy's per-call overhead on tiny arrays dominates; the same
-algorithm on floats is several times faster (:func:`integrate_one`, about 10 us a step).
+algorithm on floats is several times faster (:func:`integrate_one`, 15-20 us a step on the
+machine of docs/performance.md, of which the six right-hand sides take about half).
 
 **Steps in psi next to the fold.** A trajectory that runs into the singular set has a
 square-root end point in x = ln(theta) (psi' ~ 1/sqrt(x* - x)): x-steps must shrink
@@ -152,8 +153,15 @@ def integrate_one(
     in psi next to the fold (module docstring). ``resume`` continues a trajectory from a
     :class:`RowState` (``x0``, ``q``, ``psi`` are then ignored and ``x_stops`` holds the stops
     still ahead); without it the trajectory starts at (x0, q, psi) with step h0.
+
+    The step loop is written for speed (it is the hot loop of every single-trajectory solve):
+    the tableau, the fold test (:func:`heads_into_fold`) and the Hermite extrema
+    (:func:`_hermite_extrema_scalar`) are bound or written out in place, and min/max of two
+    floats are comparisons; every operation is the one of those functions, in the same order,
+    so the results are the same to the last bit.
     """
     stops = list(x_stops)
+    n_stops = len(stops)
     out: list = []
     timed_out = False
     if resume is None:
@@ -177,73 +185,128 @@ def integrate_one(
             r.n_rej,
             r.block,
         )
+    fold_gap = fold.gap if fold is not None else None
+    reach = -2.0 * FOLD_REACH
+    a21, a31, a32, a41, a42, a43 = A21, A31, A32, A41, A42, A43
+    a51, a52, a53, a54, a61, a62, a63, a64, a65 = A51, A52, A53, A54, A61, A62, A63, A64, A65
+    b1, b3, b4, b5, b6 = B1, B3, B4, B5, B6
+    c2, c3, c4, c5 = C2, C3, C4, C5
+    e1, e3, e4, e5, e6, e7 = E1, E3, E4, E5, E6, E7
+    grow, shrink, safety, h_floor, inf = GROW_MAX, SHRINK_MIN, SAFETY, H_FLOOR, math.inf
+    sqrt, copysign, perf_counter = math.sqrt, math.copysign, time.perf_counter
     n_fold = 0
     status = RUNNING
     k = 0
     check_fold = resume is not None  # a trajectory handed over may stand right before the fold
     while True:
-        if check_fold and fold is not None and heads_into_fold(fold, psi, k1p, block):
-            st = RowState(x, q, psi, h, k1q, k1p, pmax, pmin, n_acc, n_rej, block)
-            exc = excursion(fold, rhs, leave, st, stops[k:], rtol, atol, h_max, max_steps, deadline)
-            out.extend(exc.out)
-            k += len(exc.out)
-            x, q, psi, h, k1q, k1p, pmax, pmin, n_acc, n_rej, block = (
-                st.x,
-                st.q,
-                st.psi,
-                st.h,
-                st.dq,
-                st.dpsi,
-                st.pmax,
-                st.pmin,
-                st.n_acc,
-                st.n_rej,
-                st.block,
-            )
-            n_fold += exc.n_fold
-            if exc.code != RUNNING:
-                status, timed_out = exc.code, exc.timed_out
-                break
+        if check_fold and fold_gap is not None:
+            g, dg = fold_gap(psi)  # heads_into_fold, written out
+            rate = dg * k1p
+            if g < block and rate < 0.0 and g < reach * rate:
+                st = RowState(x, q, psi, h, k1q, k1p, pmax, pmin, n_acc, n_rej, block)
+                exc = excursion(fold, rhs, leave, st, stops[k:], rtol, atol, h_max, max_steps, deadline)
+                out.extend(exc.out)
+                k += len(exc.out)
+                x, q, psi, h, k1q, k1p, pmax, pmin, n_acc, n_rej, block = (
+                    st.x,
+                    st.q,
+                    st.psi,
+                    st.h,
+                    st.dq,
+                    st.dpsi,
+                    st.pmax,
+                    st.pmin,
+                    st.n_acc,
+                    st.n_rej,
+                    st.block,
+                )
+                n_fold += exc.n_fold
+                if exc.code != RUNNING:
+                    status, timed_out = exc.code, exc.timed_out
+                    break
         check_fold = False
-        if n_acc + n_rej >= max_steps or (deadline is not None and (n_acc + n_rej) % 32 == 0 and time.perf_counter() > deadline):
+        if n_acc + n_rej >= max_steps or (deadline is not None and (n_acc + n_rej) % 32 == 0 and perf_counter() > deadline):
             status = BUDGET
-            timed_out = deadline is not None and time.perf_counter() > deadline
+            timed_out = deadline is not None and perf_counter() > deadline
             break
         target = stops[k]
         gap = target - x
         clipped = h >= gap
         hh = gap if clipped else h
-        k2q, k2p = rhs(x + C2 * hh, q + hh * A21 * k1q, psi + hh * A21 * k1p)
-        k3q, k3p = rhs(x + C3 * hh, q + hh * (A31 * k1q + A32 * k2q), psi + hh * (A31 * k1p + A32 * k2p))
-        k4q, k4p = rhs(x + C4 * hh, q + hh * (A41 * k1q + A42 * k2q + A43 * k3q), psi + hh * (A41 * k1p + A42 * k2p + A43 * k3p))
+        ha = hh * a21
+        k2q, k2p = rhs(x + c2 * hh, q + ha * k1q, psi + ha * k1p)
+        k3q, k3p = rhs(x + c3 * hh, q + hh * (a31 * k1q + a32 * k2q), psi + hh * (a31 * k1p + a32 * k2p))
+        k4q, k4p = rhs(x + c4 * hh, q + hh * (a41 * k1q + a42 * k2q + a43 * k3q), psi + hh * (a41 * k1p + a42 * k2p + a43 * k3p))
         k5q, k5p = rhs(
-            x + C5 * hh,
-            q + hh * (A51 * k1q + A52 * k2q + A53 * k3q + A54 * k4q),
-            psi + hh * (A51 * k1p + A52 * k2p + A53 * k3p + A54 * k4p),
+            x + c5 * hh,
+            q + hh * (a51 * k1q + a52 * k2q + a53 * k3q + a54 * k4q),
+            psi + hh * (a51 * k1p + a52 * k2p + a53 * k3p + a54 * k4p),
         )
         k6q, k6p = rhs(
             x + hh,
-            q + hh * (A61 * k1q + A62 * k2q + A63 * k3q + A64 * k4q + A65 * k5q),
-            psi + hh * (A61 * k1p + A62 * k2p + A63 * k3p + A64 * k4p + A65 * k5p),
+            q + hh * (a61 * k1q + a62 * k2q + a63 * k3q + a64 * k4q + a65 * k5q),
+            psi + hh * (a61 * k1p + a62 * k2p + a63 * k3p + a64 * k4p + a65 * k5p),
         )
-        qn = q + hh * (B1 * k1q + B3 * k3q + B4 * k4q + B5 * k5q + B6 * k6q)
-        pn = psi + hh * (B1 * k1p + B3 * k3p + B4 * k4p + B5 * k5p + B6 * k6p)
+        qn = q + hh * (b1 * k1q + b3 * k3q + b4 * k4q + b5 * k5q + b6 * k6q)
+        pn = psi + hh * (b1 * k1p + b3 * k3p + b4 * k4p + b5 * k5p + b6 * k6p)
         xn = target if clipped else x + hh
         k7q, k7p = rhs(xn, qn, pn)
-        eq_ = hh * (E1 * k1q + E3 * k3q + E4 * k4q + E5 * k5q + E6 * k6q + E7 * k7q)
-        ep_ = hh * (E1 * k1p + E3 * k3p + E4 * k4p + E5 * k5p + E6 * k6p + E7 * k7p)
-        sq = atol + rtol * max(abs(q), abs(qn))
-        sp = rtol * max(1.0, abs(psi), abs(pn))
-        err = max(abs(eq_) / sq, abs(ep_) / sp)
-        if not (err == err and err < math.inf and qn == qn and pn == pn):  # NaN or inf
-            err = math.inf
-        fac = GROW_MAX if err == 0.0 else min(GROW_MAX, max(SHRINK_MIN, SAFETY * err**-0.2))
+        eq_ = hh * (e1 * k1q + e3 * k3q + e4 * k4q + e5 * k5q + e6 * k6q + e7 * k7q)
+        ep_ = hh * (e1 * k1p + e3 * k3p + e4 * k4p + e5 * k5p + e6 * k6p + e7 * k7p)
+        # max(a, b) is a unless b > a, min(a, b) is a unless b < a (also with NaN)
+        aq, aqn = abs(q), abs(qn)
+        sq = atol + rtol * (aqn if aqn > aq else aq)
+        ap, apn = abs(psi), abs(pn)
+        m = ap if ap > 1.0 else 1.0
+        sp = rtol * (apn if apn > m else m)
+        err = abs(eq_) / sq
+        ep_ = abs(ep_) / sp
+        if ep_ > err:
+            err = ep_
+        if not (err == err and err < inf and qn == qn and pn == pn):  # NaN or inf
+            err = inf
+        if err == 0.0:
+            fac = grow
+        else:
+            fac = safety * err**-0.2
+            if shrink > fac:
+                fac = shrink
+            if fac > grow:
+                fac = grow
         if err <= 1.0:
-            lo_s, hi_s = _hermite_extrema_scalar(psi, pn, hh * k1p, hh * k7p)
-            pmax, pmin = max(pmax, hi_s), min(pmin, lo_s)
+            # _hermite_extrema_scalar(psi, pn, hh * k1p, hh * k7p), written out
+            d0, d1 = hh * k1p, hh * k7p
+            dy = pn - psi
+            h2 = 3.0 * dy - 2.0 * d0 - d1
+            h3 = d0 + d1 - 2.0 * dy
+            lo_s = pn if pn < psi else psi
+            hi_s = pn if pn > psi else psi
+            qa, qb = 3.0 * h3, 2.0 * h2
+            disc = qb * qb - 4.0 * qa * d0
+            if not disc < 0.0:
+                if abs(qa) < 1e-14 * (abs(qb) + abs(d0) + 1e-300):
+                    roots = (-d0 / qb,) if qb != 0.0 else ()
+                else:
+                    qq = -0.5 * (qb + copysign(sqrt(disc), qb))
+                    roots = (qq / qa, d0 / qq) if qq != 0.0 else (qq / qa,)
+                for t in roots:
+                    if 0.0 < t < 1.0:
+                        v = psi + t * (d0 + t * (h2 + t * h3))
+                        if v < lo_s:
+                            lo_s = v
+                        if v > hi_s:
+                            hi_s = v
+            if hi_s > pmax:
+                pmax = hi_s
+            if lo_s < pmin:
+                pmin = lo_s
             x, q, psi, k1q, k1p = xn, qn, pn, k7q, k7p
             n_acc += 1
-            h = min(max(h, hh * fac) if clipped else hh * fac, h_max)
+            hf = hh * fac
+            if not clipped or hf > h:  # min(max(h, hf) if clipped else hf, h_max)
+                h = hf
+            if h > h_max:
+                h = h_max
             code = leave(q, psi)
             if code != RUNNING:
                 status = code
@@ -251,14 +314,16 @@ def integrate_one(
             if clipped:
                 out.append((q, psi, pmax, pmin))
                 k += 1
-                if k == len(stops):
+                if k == n_stops:
                     status = DONE
                     break
             check_fold = True
         else:
             n_rej += 1
-            h = min(hh * fac, h_max)
-            if h < H_FLOOR:
+            h = hh * fac
+            if h > h_max:
+                h = h_max
+            if h < h_floor:
                 status = STALLED
                 break
     return ScalarRun(status, out, pmax, pmin, x, n_acc, n_rej, timed_out, n_fold)
