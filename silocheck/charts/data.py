@@ -121,7 +121,9 @@ def jenike_chart(
     form = ARCH_FORM[shape]
     h = np.array([arch_factor(float(a), form).value for a in alpha])
     ff = jenike_flow_factor(chart.q_wall, delta, alpha[None, :], h[None, :])
-    ff_list = [[None if np.ma.is_masked(ff[i, j]) else float(ff[i, j]) for j in range(alpha.size)] for i in range(phi_w.size)]
+    ff_mask = np.broadcast_to(np.ma.getmaskarray(ff), (phi_w.size, alpha.size)).tolist()
+    ff_data = np.broadcast_to(np.ma.getdata(ff), (phi_w.size, alpha.size)).astype(float).tolist()
+    ff_list = [[None if m else v for m, v in zip(mrow, vrow)] for mrow, vrow in zip(ff_mask, ff_data)]
     limit = [None if np.ma.is_masked(v) else float(v) for v in chart.mass_flow_limit]
     notes = [f"ff with H = {form} form; radial field rtol {rtol:g}; {chart.n_shots} trajectories in {chart.seconds:.2f} s"]
     no_mass_flow = ""
@@ -219,32 +221,39 @@ def contour_lines(x, y, z, level: float, partial_cells: bool = False) -> list[li
         return edge
 
     segments: list[tuple[tuple, tuple]] = []
-    for i in range(ys.size - 1):
-        for j in range(xs.size - 1):
-            corners = (zz[i, j], zz[i, j + 1], zz[i + 1, j + 1], zz[i + 1, j])  # counter-clockwise from (x_j, y_i)
-            up = (above[i, j], above[i, j + 1], above[i + 1, j + 1], above[i + 1, j])
-            edges = (("h", i, j), ("v", i, j + 1), ("h", i + 1, j), ("v", i, j))  # bottom, right, top, left: edge k joins corners k, k+1
-            missing = [k for k in range(4) if math.isnan(corners[k])]
-            if missing:
-                if partial_cells and len(missing) == 1:  # the triangle of the other three corners
-                    m = missing[0]
-                    nodes = ((i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j))
-                    k1, k3 = (m + 1) % 4, (m + 3) % 4
-                    tri = [(edges[k1], up[k1] != up[(k1 + 1) % 4]), (edges[(m + 2) % 4], up[(m + 2) % 4] != up[k3]), (("d", *nodes[k3], *nodes[k1]), up[k3] != up[k1])]
-                    cut_edges = [e for e, crossed in tri if crossed]
-                    if len(cut_edges) == 2:
-                        segments.append((crossing(cut_edges[0]), crossing(cut_edges[1])))
-                continue
-            cut = [k for k in range(4) if up[k] != up[(k + 1) % 4]]
-            if len(cut) == 2:
-                segments.append((crossing(edges[cut[0]]), crossing(edges[cut[1]])))
-            elif len(cut) == 4:
-                centre_up = sum(corners) / 4.0 >= level
-                if centre_up == up[0]:  # corners 0 and 2 connected: cut off corners 1 and 3
-                    pairs = ((0, 1), (2, 3))
-                else:  # corners 1 and 3 connected: cut off corners 0 and 2
-                    pairs = ((3, 0), (1, 2))
-                segments += [(crossing(edges[p]), crossing(edges[q])) for p, q in pairs]
+    # only cells the level crosses hold a segment: find them at once, then trace them in the
+    # row-major order of a plain loop over every cell (so the lines come out in the same order)
+    nan = np.isnan(zz)
+    n_up = above[:-1, :-1].astype(int) + above[:-1, 1:] + above[1:, 1:] + above[1:, :-1]
+    n_nan = nan[:-1, :-1].astype(int) + nan[:-1, 1:] + nan[1:, 1:] + nan[1:, :-1]
+    cells = (n_nan == 0) & (n_up > 0) & (n_up < 4)  # a NaN corner is never above the level
+    if partial_cells:
+        cells |= (n_nan == 1) & (n_up > 0) & (n_up < 3)
+    for i, j in np.argwhere(cells).tolist():
+        corners = (zz[i, j], zz[i, j + 1], zz[i + 1, j + 1], zz[i + 1, j])  # counter-clockwise from (x_j, y_i)
+        up = (above[i, j], above[i, j + 1], above[i + 1, j + 1], above[i + 1, j])
+        edges = (("h", i, j), ("v", i, j + 1), ("h", i + 1, j), ("v", i, j))  # bottom, right, top, left: edge k joins corners k, k+1
+        missing = [k for k in range(4) if math.isnan(corners[k])]
+        if missing:
+            if partial_cells and len(missing) == 1:  # the triangle of the other three corners
+                m = missing[0]
+                nodes = ((i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j))
+                k1, k3 = (m + 1) % 4, (m + 3) % 4
+                tri = [(edges[k1], up[k1] != up[(k1 + 1) % 4]), (edges[(m + 2) % 4], up[(m + 2) % 4] != up[k3]), (("d", *nodes[k3], *nodes[k1]), up[k3] != up[k1])]
+                cut_edges = [e for e, crossed in tri if crossed]
+                if len(cut_edges) == 2:
+                    segments.append((crossing(cut_edges[0]), crossing(cut_edges[1])))
+            continue
+        cut = [k for k in range(4) if up[k] != up[(k + 1) % 4]]
+        if len(cut) == 2:
+            segments.append((crossing(edges[cut[0]]), crossing(edges[cut[1]])))
+        elif len(cut) == 4:
+            centre_up = sum(corners) / 4.0 >= level
+            if centre_up == up[0]:  # corners 0 and 2 connected: cut off corners 1 and 3
+                pairs = ((0, 1), (2, 3))
+            else:  # corners 1 and 3 connected: cut off corners 0 and 2
+                pairs = ((3, 0), (1, 2))
+            segments += [(crossing(edges[p]), crossing(edges[q])) for p, q in pairs]
     return [_dedupe([points[e] for e in line]) for line in _join(segments)]
 
 

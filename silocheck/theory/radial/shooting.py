@@ -197,14 +197,20 @@ def shoot_shared(prob: Problem, q0: np.ndarray, alpha: np.ndarray, rtol: np.ndar
     _, first, grp = np.unique(key, axis=0, return_index=True, return_inverse=True)
     grp = grp.reshape(-1)
     n_g = first.size
-    lists = [np.unique(alpha[grp == g]) for g in range(n_g)]
-    m = max(v.size for v in lists)
-    stops = np.empty((n_g, m))
-    for g, v in enumerate(lists):  # pad with stops just beyond the last one (one short step each)
-        stops[g, : v.size] = v
-        stops[g, v.size :] = v[-1] * (1.0 + 1e-12 * np.arange(1, m - v.size + 1))
+    # the distinct stops of every group in increasing order: (group, alpha) pairs sorted by both
+    pairs, pair_of_row = np.unique(np.column_stack([grp, alpha]), axis=0, return_inverse=True)
+    pair_of_row = pair_of_row.reshape(-1)
+    g_of_pair = pairs[:, 0].astype(np.int64)
+    count = np.bincount(g_of_pair, minlength=n_g)
+    start = np.concatenate([[0], np.cumsum(count)[:-1]])
+    m = int(count.max())
+    # pad with stops just beyond the last one (one short step each)
+    last = pairs[start + count - 1, 1]
+    pos = np.arange(m)[None, :]
+    stops = last[:, None] * (1.0 + 1e-12 * (pos - count[:, None] + 1))
+    stops[g_of_pair, np.arange(pairs.shape[0]) - start[g_of_pair]] = pairs[:, 1]
     run = shoot(prob, q0[first], stops, rtol[first], deadline)
-    col = np.array([int(np.searchsorted(lists[g], a)) for g, a in zip(grp, alpha, strict=True)])
+    col = pair_of_row - start[grp]
     reached = run.n_reached[grp] > col
     # a row that did not reach its stop has the status its trajectory ended with
     status = np.where(reached, DONE, run.status[grp])

@@ -21,9 +21,9 @@ import numpy as np
 from silocheck.errors import DomainError
 from silocheck.theory._domain import angle_open, wall_friction
 from silocheck.theory.outcome import Outcome
+from silocheck.theory.radial import chart_limits, single
 from silocheck.theory.radial import equations as eq
 from silocheck.theory.radial import shooting as sh
-from silocheck.theory.radial import single
 from silocheck.theory.radial.scalar import integrate_one
 
 #: confidence tag of the field (silocheck docs/theory/exact_fields.md#radial-stress-field), and
@@ -326,19 +326,21 @@ def _solve_many(
     extra_alphas_deg: np.ndarray | None = None,
     n_nodes: int | None = None,
     limits_cache: dict | None = None,
+    family: sh.Family | None = None,
 ) -> _Many:
     """Solve psi(alpha_p; q0) = psi_w_p for every problem p with one family.
 
     ``limits_cache`` maps phi_w to (status, alpha_c, reason) of conical limits already known;
     the limits still needed for the "beyond the mass-flow limit" reasons are computed in one
-    vectorised call.
+    vectorised call. ``family`` is the family of exactly these alphas (and extra alphas) when
+    the caller has built it already (a chart, whose limits start from it).
     """
     p = alpha_deg.size
     status = ["ok"] * p
     reason = [""] * p
     warnings: list = [() for _ in range(p)]
     alphas = np.unique(np.concatenate([alpha_deg, extra_alphas_deg if extra_alphas_deg is not None else []]))
-    fam = sh.build_family(prob, np.radians(alphas), n_nodes or _nodes_for(rtol), sh.ODE_FRACTION * rtol, deadline)
+    fam = family if family is not None else sh.build_family(prob, np.radians(alphas), n_nodes or _nodes_for(rtol), sh.ODE_FRACTION * rtol, deadline)
     col = np.searchsorted(alphas, alpha_deg)
     psi_w = np.radians(psi_w_deg)
     if fam.budget_hit:
@@ -391,7 +393,8 @@ def _rescue_near_fold(prob, fam, col, psi_w, br, rtol, deadline) -> None:
     the maximum confirms it, and [u_max, next node above] brackets the main-branch root.
     """
     miss = np.flatnonzero(~br.found)
-    found, u_m, vmax = sh.family_maximum(fam, col[miss])
+    cols, of_col = np.unique(col[miss], return_inverse=True)  # the maximum is one per column, whatever psi_w
+    found, u_m, vmax = (v[of_col.reshape(-1)] for v in sh.family_maximum(fam, cols))
     cand = miss[found & (vmax > psi_w[miss])]
     if cand.size == 0:
         return
@@ -599,6 +602,7 @@ def solve_radial_fields(
     vals = {k: np.zeros((n_phi, n_al)) for k in ("q0", "qw", "pend", "pmax", "acc")}
     n_shots = 0
     cache: dict = {}
+    extra, family = None, None
     # mass-flow limits first: the chart reuses them for its "beyond the limit" reasons
     mf_vals = np.zeros(n_phi)
     mf_status = ["not_applicable"] * n_phi
@@ -607,7 +611,14 @@ def solve_radial_fields(
     if mass_flow and kappa == 1:
         from silocheck.theory.radial import limits
 
-        if shape == "conical":
+        if shape == "conical" and chart_limits.applies(prob) and np.any(sel):
+            # the limits start from the chart's own family, which the fields then reuse
+            extra = chart_limits.extra_alphas(prob, pw, al)
+            alphas = np.unique(np.concatenate([A[sel], extra]))
+            family = sh.build_family(prob, np.radians(alphas), _nodes_for(rtol), sh.ODE_FRACTION * rtol, deadline)
+            lim = _chart_cone_limits(prob, pw, family, max(rtol, 1e-9), deadline)
+            tag = limits.TAG_CONE if delta >= limits.DELTA_EDGE else limits.TAG_PLANE
+        elif shape == "conical":
             lim = limits.conical_limit_values(delta, pw, rtol=max(rtol, 1e-9), deadline=deadline)
             tag = limits.TAG_CONE if delta >= limits.DELTA_EDGE else limits.TAG_PLANE
         else:
@@ -621,7 +632,7 @@ def solve_radial_fields(
     elif mass_flow:
         mf_reason = ["no mass-flow limit for the active (filling) state"] * n_phi
     if np.any(sel):
-        many = _solve_many(prob, T[sel], A[sel], P[sel], rtol, deadline, limits_cache=cache)
+        many = _solve_many(prob, T[sel], A[sel], P[sel], rtol, deadline, extra, limits_cache=cache, family=family)
         n_shots += many.n_shots
         flat = np.flatnonzero(sel.ravel())
         for k, src in (
@@ -666,6 +677,25 @@ def solve_radial_fields(
         n_shots=n_shots,
         seconds=time.perf_counter() - t_start,
     )
+
+
+def _chart_cone_limits(prob: sh.Problem, pw: np.ndarray, family: sh.Family, rtol: float, deadline: float):
+    """Conical limits of a chart from its family (:mod:`chart_limits`); the walls it leaves
+    go through :func:`limits.conical_limit_values` together."""
+    from silocheck.theory.radial import limits
+
+    lim, rest = chart_limits.conical_chart_limits(prob, pw, family, rtol, deadline)
+    if rest.size:
+        sub = limits.conical_limit_values(prob.delta, pw[rest], rtol=rtol, deadline=deadline)
+        lim.n_shots += sub.n_shots
+        for n_j, j in enumerate(rest.tolist()):
+            lim.status[j], lim.reason[j] = sub.status[n_j], sub.reason[n_j]
+            lim.alpha_c[j], lim.q0[j], lim.accuracy[j] = sub.alpha_c[n_j], sub.q0[n_j], sub.accuracy[n_j]
+            if sub.kind(n_j) not in ("limit", "failed"):
+                lim.kinds[j] = sub.kind(n_j)
+            if n_j in sub.undetermined:
+                lim.undetermined.add(j)
+    return lim
 
 
 # ----------------------------------------------------------------------------------------------
