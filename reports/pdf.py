@@ -18,6 +18,7 @@ from reportlab.lib.enums import TA_LEFT
 from reportlab.lib.pagesizes import A4
 from reportlab.lib.styles import ParagraphStyle
 from reportlab.lib.units import mm
+from reportlab.pdfbase.pdfmetrics import stringWidth
 from reportlab.pdfgen import canvas as rl_canvas
 from reportlab.platypus import BaseDocTemplate, CondPageBreak, Frame, KeepTogether, PageTemplate, Paragraph, Spacer, TableStyle
 from reportlab.platypus import PageBreak as RLPageBreak
@@ -103,6 +104,19 @@ def _capped(value: Any) -> Any:
     return text[:CELL_CHARS].rstrip() + f" ... ({len(text)} characters in all; the workbook has the full text)"
 
 
+def _cell(value: Any, style: ParagraphStyle, width: float) -> Any:
+    """A table cell: plain text where it fits on one line of the column (no wrapping needed), else a wrapping paragraph.
+
+    Wrapping a paragraph is most of the time of a report; a plain string draws the same text
+    in the same font, size and leading (the table style's FONT).
+    """
+    text = _capped(value)
+    shown = pretty(fmt(text) if not isinstance(text, str) else text)
+    if "\n" not in shown and stringWidth(shown, style.fontName, style.fontSize) <= width:
+        return shown
+    return _p(text, style)
+
+
 def _table(header: Sequence[str], rows: Sequence[Sequence[Any]], widths: Sequence[float] | None, styles, key_values: bool = False) -> RLTable:
     n = len(header) if header else (len(rows[0]) if rows else 1)
     rel = list(widths) if widths and len(widths) == n else [1.0] * n
@@ -110,8 +124,14 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[Any]], widths: Sequenc
     data = []
     if header and not key_values:
         data.append([_p(h, styles["head"]) for h in header])
+    pad = 6.0  # LEFTPADDING + RIGHTPADDING below
     for row in rows:
-        data.append([_p(_capped(v), styles["head"] if key_values and i == 0 else styles["cell"]) for i, v in enumerate(row)])
+        data.append(
+            [
+                _p(_capped(v), styles["head"]) if key_values and i == 0 else _cell(v, styles["cell"], col[i] - pad if i < len(col) else 0.0)
+                for i, v in enumerate(row)
+            ]
+        )
     repeat = 0 if key_values or not header else 1
     table = RLTable(data, colWidths=col, repeatRows=repeat, hAlign="LEFT")
     table.wrap(FRAME_W, FRAME_H)
@@ -119,7 +139,10 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[Any]], widths: Sequenc
         # only a row taller than a page is split inside (it cannot move to the next page whole);
         # other rows move whole, so no row is cut in two across a page break
         table = RLTable(data, colWidths=col, repeatRows=repeat, hAlign="LEFT", splitInRow=1)
+    cell = styles["cell"]
     style = [
+        ("FONT", (0, 0), (-1, -1), cell.fontName, cell.fontSize, cell.leading),  # the plain-text cells (_cell)
+        ("TEXTCOLOR", (0, 0), (-1, -1), cell.textColor),
         ("GRID", (0, 0), (-1, -1), 0.3, colors.HexColor("#b3b6b7")),
         ("VALIGN", (0, 0), (-1, -1), "TOP"),
         ("LEFTPADDING", (0, 0), (-1, -1), 3),
