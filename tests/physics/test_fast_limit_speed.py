@@ -85,3 +85,63 @@ def test_continued_trajectory_matches_a_direct_shot():
     up = lim._fast_psi(model, smp, alpha + step, None)[0]
     down = lim._fast_psi(model, smp, alpha - step, None)[0]
     assert dpsi == pytest.approx((up - down) / (2.0 * step), rel=1e-4)
+
+
+#: (delta, phi_w) whose maximiser in q0 lies below the bottom of the coarse scan (at q0 ~ 1e-6 or
+#: at q0 -> 0, where alpha_c is the closed form's theta_c): the scan extends downwards [deg]
+EDGE = ((50.0, 40.0), (55.0, 35.0), (65.0, 30.0), (75.0, 30.0), (80.0, 40.0), (89.0, 40.0))
+
+
+@pytest.mark.parametrize(("delta", "phi_w"), EDGE)
+def test_fast_path_answers_below_the_scan(delta, phi_w):
+    """The fast path itself answers where the maximiser lies below the scan, within the caller's
+    rtol [rad] of the family search at rtol 1e-9."""
+    prob = sh.Problem(delta, "conical", 1)
+    psi_w = math.radians(eq.wall_psi(delta, phi_w, 1))
+    theta_c = lim.mass_flow_limit_closed_form(delta, phi_w)
+    ref = _reference(delta, (phi_w,))
+    assert ref.status[0] == "ok"
+    for rtol in (1e-7, 1e-6):
+        one = lim._fast_limit(prob, psi_w, theta_c, rtol, None)
+        assert one is not None, (delta, phi_w, rtol)
+        alpha_c, q0, accuracy, shots = one
+        assert shots <= 24
+        assert abs(math.radians(alpha_c - ref.alpha_c[0])) <= rtol, (delta, phi_w, rtol, alpha_c, ref.alpha_c[0])
+        assert 0.0 < accuracy < 2.0 * math.degrees(rtol)
+        assert q0 < prob.q0_range()[0] * 10.0
+        got = lim.hopper_mass_flow_limit(delta, phi_w, "conical", rtol)
+        assert got.ok and got.n_shots == shots
+
+
+def test_edge_rest_of_a_quadratic():
+    """_fast_edge bounds what psi = P0 - k q0^p (p = 1, 2) still gains below the lowest sample:
+    exactly for p = 1, within the secant's factor 1 + q0 ratio for p = 2."""
+    us = [math.log(1e-5), math.log(1e-5) + 1.3, math.log(1e-5) + 2.6]
+    for power in (1, 2):
+        tri = [(u, 2.0 - 14.0 * math.exp(u) ** power, -1.0) for u in us]
+        rest = lim._fast_edge(tri)
+        assert rest >= 14.0 * 1e-5**power * (1.0 - 1e-6)
+        assert rest <= 14.0 * 1e-5**power * (1.0 + math.exp(1.3)) ** (power - 1) * (1.0 + 1e-6)
+
+
+#: walls without a closed form (theta_c <= 0), and one whose limit lies below 0.1 deg [deg]
+IMPOSSIBLE = ((35.0, 34.5), (45.0, 40.0), (70.0, 45.0), (89.0, 45.0), (89.0, 88.5), (89.0, 44.9))
+
+
+@pytest.mark.parametrize(("delta", "phi_w"), IMPOSSIBLE)
+def test_impossible_without_the_family(delta, phi_w):
+    """"impossible" as the family search says (its reason too), from a few shots at 0.1 deg."""
+    ref = _reference(delta, (phi_w,))
+    assert ref.kind(0) == "impossible"
+    for rtol in (1e-7, 1e-6):
+        got = lim.hopper_mass_flow_limit(delta, phi_w, "conical", rtol)
+        assert got.kind == "impossible" and got.status == "not_applicable"
+        assert got.reason == ref.reason[0]
+        assert got.n_shots <= 16
+
+
+def test_impossible_check_leaves_a_reachable_wall_to_the_family():
+    """Where a field reaches psi_w at 0.1 deg the check gives no answer."""
+    prob = sh.Problem(35.0, "conical", 1)
+    psi_w = math.radians(eq.wall_psi(35.0, 33.9, 1))  # alpha_c = 0.71 deg
+    assert lim._fast_impossible(prob, psi_w, 1e-7, None) is None

@@ -368,6 +368,9 @@ _FAST_SKEW = 2.0
 #: narrow enough too, as long as the four samples of that estimate lie within _FAST_CUBIC_SPAN in u
 _FAST_CUBIC = 0.1
 _FAST_CUBIC_SPAN = 1.0
+#: where the scan's highest row is its bottom one, rows are added below it one scan spacing
+#: apart, at most this many (:func:`_fast_edge`)
+_FAST_EDGE_ROWS = 12
 
 
 class _FastGiveUp(Exception):
@@ -552,14 +555,85 @@ def _fast_converged(tri, bracket: bool, v: float, c: float, gap: float, h_min: f
     return "", err
 
 
+def _fast_edge(tri: list[tuple[float, float, float]]) -> float:
+    """How much psi can still gain below the lowest of three samples, where it rises towards q0 -> 0.
+
+    Where the scan's highest row is its bottom one, psi(alpha; q0) approaches the q0 -> 0 field
+    of the closed form from below (psi = P0 - k q0^p, p = 1 or 2), or has a maximum at a q0 so
+    small that psi there exceeds the lowest sample by little. Both are bounded by the larger of
+    the secant bound d1 w0 / (w1 - w0) (d1 = psi(w0) - psi(w1), w = q0 of the two lowest
+    samples; a bound wherever psi is concave in q0 below w0) and the rise to q0 = 0 of the
+    quadratic in q0 through the three samples (exact for psi = P0 + a q0 + b q0^2, convex too).
+    """
+    (u0, p0, _), (u1, p1, _), (u2, p2, _) = tri
+    w0, w1, w2 = math.exp(u0), math.exp(u1), math.exp(u2)
+    secant = (p0 - p1) * w0 / (w1 - w0)
+    quad = p0 * w1 * w2 / ((w0 - w1) * (w0 - w2)) + p1 * w0 * w2 / ((w1 - w0) * (w1 - w2)) + p2 * w0 * w1 / ((w2 - w0) * (w2 - w1))
+    return max(secant, quad - p0, 0.0)
+
+
+def _fast_impossible(prob: sh.Problem, psi_w: float, rtol: float, deadline: float | None) -> int | None:
+    """Shots of a check that no field reaches psi_w at the smallest half-angle the family searches, or None.
+
+    Where the closed form has no value (theta_c <= 0) the limit usually lies below that
+    half-angle (_CONE_GRID[0]), and the family search says "impossible" after 48 shots. Here
+    _FAST_ROWS trajectories over the q0 range at ODE tolerance ODE_FRACTION rtol give an upper
+    bound of M = max over q0 of psi there: at an interior highest row, that row plus its drop to
+    the lower neighbour (the vertex of a smooth maximum between them rises less); at the bottom
+    row (psi rising towards q0 -> 0, the usual case) that row plus :func:`_fast_edge`, with rows
+    added below one spacing apart until that bound is settled. The answer is "impossible" only
+    where the bound lies clearly (_FAST_DROP tol) below psi_w; anything else (a trajectory that
+    ends early, the highest row at the top, a bound near or above psi_w) is left to the family
+    search.
+    """
+    try:
+        return _fast_floor_check(prob, psi_w, rtol, deadline)
+    except _FastGiveUp:
+        return None
+
+
+def _fast_floor_check(prob: sh.Problem, psi_w: float, rtol: float, deadline: float | None) -> int | None:
+    """The check of :func:`_fast_impossible` (raises _FastGiveUp where the time budget runs out)."""
+    alpha = math.radians(_CONE_GRID[0])
+    tol = sh.ODE_FRACTION * rtol
+    lo, hi = prob.q0_range()
+    us = np.linspace(math.log(lo), math.log(hi), _FAST_ROWS).tolist()
+    rows = _fast_shoot(prob, us, alpha, tol, deadline)
+    shots = len(us)
+    if any(r is None for r in rows):
+        return None
+    du = us[1] - us[0]
+    tri = [(r.u, r.base[2], 0.0) for r in rows]
+    for _ in range(_FAST_EDGE_ROWS):
+        k = max(range(len(tri)), key=lambda i: tri[i][1])
+        if k == len(tri) - 1:
+            return None  # the highest at the top of the q0 range
+        if k > 0:
+            bound = tri[k][1] + (tri[k][1] - tri[k - 1][1])
+        else:
+            bound = tri[0][1] + _fast_edge(tri[:3])
+        if bound < psi_w - _FAST_DROP * tol:
+            return shots
+        if k > 0 or tri[0][1] >= psi_w - _FAST_DROP * tol:
+            return None  # a field may reach psi_w: the family search decides
+        new = _fast_shoot(prob, [tri[0][0] - du], alpha, tol, deadline)[0]
+        shots += 1
+        if new is None:
+            return None
+        tri.insert(0, (new.u, new.base[2], 0.0))
+    return None
+
+
 def _fast_scan(prob: sh.Problem, model: tuple, a_lo: float, alpha: float, tol: float, deadline: float | None):
     """Coarse scan over u = ln q0 at alpha: up to _FAST_ROWS trajectories over the whole q0 range.
 
     The rows are shot from the top of the range down (the rows at small q0 cost the most
     steps), and the scan stops at the first row that lies clearly (_FAST_DROP tol) below the
     best so far, once the best is not the top row: the maximum is then bracketed. Returns (the
-    samples, sorted by u, index of the best, rows shot) or None where a row ends early (or
-    before alpha) before the maximum is bracketed, or the best is at an end.
+    samples, sorted by u, index of the best, rows shot, edge) with edge True where all rows
+    were shot and the best is the bottom one (the maximiser lies below the scan, or psi rises
+    towards q0 -> 0: the iteration then extends the scan downwards), or None where a row ends
+    early (or before alpha) before the maximum is bracketed, or the best is the top row.
     """
     lo, hi = prob.q0_range()
     us = np.linspace(math.log(lo), math.log(hi), _FAST_ROWS).tolist()[::-1]
@@ -578,9 +652,11 @@ def _fast_scan(prob: sh.Problem, model: tuple, a_lo: float, alpha: float, tol: f
         if 0 < k < len(vals) - 1 and vals[-1] < vals[k] - _FAST_DROP * tol:
             break
     k = max(range(len(vals)), key=vals.__getitem__) if vals else 0
+    if k == len(vals) - 1 and len(vals) == _FAST_ROWS:
+        return rows[::-1], 0, n_shot, True  # highest at the bottom row: the maximiser lies at smaller q0
     if k in (0, len(vals) - 1):
         return None
-    return rows[::-1], len(vals) - 1 - k, n_shot
+    return rows[::-1], len(vals) - 1 - k, n_shot, False
 
 
 def _fast_limit(prob: sh.Problem, psi_w: float, theta_c: float, rtol: float, deadline: float | None):
@@ -602,10 +678,16 @@ def _fast_limit(prob: sh.Problem, psi_w: float, theta_c: float, rtol: float, dea
     at most _FAST_NARROW stencil widths _FAST_WIDTH sqrt(tol) wide (widened outwards where
     they do not bracket it), or, where psi was flat across the loose bracket (the loose level
     does not see the maximum), across that whole bracket. It stops when u has converged at
-    the last level and the alpha step is below rtol [rad]. Returns (alpha_c [deg], q0,
-    accuracy [deg], shots), or None where the structure is not the expected one (no interior
-    maximum in the scan, a trajectory that ends early, M not falling with alpha, no
-    convergence, a result outside theta_c - 0.5 .. theta_c + 2.5 deg): the family search then
+    the last level and the alpha step is below rtol [rad]. Where the scan's highest row is its
+    bottom one (large delta and phi_w: the maximiser lies at q0 ~ 1e-6 or psi rises towards
+    the q0 -> 0 field of the closed form, so that alpha_c is theta_c to the accuracy), and
+    where at the last level the lowest sample is the highest a second time, rows are added
+    below one scan spacing apart until what psi can still gain below the lowest
+    (:func:`_fast_edge`) is below the aim; M is then that sample plus half of it. Returns
+    (alpha_c [deg], q0, accuracy [deg], shots), or None where the structure is not the
+    expected one (the highest row at the top of the scan, a trajectory that ends early, M not
+    falling with alpha, no convergence, psi still rising _FAST_EDGE_ROWS spacings below the
+    scan, a result outside theta_c - 0.5 .. theta_c + 2.5 deg): the family search then
     answers.
     """
     try:
@@ -625,29 +707,46 @@ def _fast_newton(prob: sh.Problem, psi_w: float, theta_c: float, rtol: float, de
     scan = _fast_scan(prob, model, a_lo, alpha, tol, deadline)
     if scan is None:
         return None
-    samples, best, shots = scan
+    samples, best, shots, edge = scan
+    du = samples[1].u - samples[0].u  # the scan's spacing, that of the rows below it too
+    u_floor = samples[0].u - _FAST_EDGE_ROWS * du
     last = tol == rtol_ode  # the scan's level is the last one
     aim = rtol_ode if last else _FAST_LOOSE_M
     step_a = err_m = math.inf
     last_move = 0.0
+    low_end = False
     for _ in range(_FAST_ITER):
         h_min = _FAST_WIDTH * math.sqrt(tol)
         best, tri = _fast_bracket(model, samples, best, alpha, deadline)
         bracket = tri[1][0] == samples[best].u
-        if not bracket and not last:
+        # psi rising towards q0 -> 0 below the lowest sample: below the scan, or at the last level
+        # a second time (the narrow stencil creeps down a flat psi otherwise)
+        at_edge = not bracket and best == 0 and (edge or (last and low_end))
+        low_end = last and not bracket and best == 0
+        if not bracket and not last and not at_edge:
             return None  # the loose maximiser lies at an end of the scan's rows
-        v, big_m, d, c = _fast_vertex(tri, 2.0 * (tri[2][0] - tri[0][0]))
-        if not (math.isfinite(d) and d < 0.0 and math.isfinite(big_m)):
-            return None
-        gap = min(abs(v - s.u) for s in samples)
-        cubic = _fast_cubic(model, samples, best, tri, v, alpha, deadline) if bracket else math.inf
-        conv, err_m = _fast_converged(tri, bracket, v, c, gap, h_min, aim, cubic)
+        if at_edge:  # psi still rises towards q0 -> 0 below the lowest sample
+            v, d = tri[0][0], tri[0][2]
+            rest = _fast_edge(tri)
+            big_m, err_m = tri[0][1] + 0.5 * rest, 0.5 * rest
+            conv = "edge" if rest < aim else ""
+            if not (math.isfinite(d) and d < 0.0 and math.isfinite(big_m)):
+                return None
+        else:
+            v, big_m, d, c = _fast_vertex(tri, 2.0 * (tri[2][0] - tri[0][0]))
+            if not (math.isfinite(d) and d < 0.0 and math.isfinite(big_m)):
+                return None
+            gap = min(abs(v - s.u) for s in samples)
+            cubic = _fast_cubic(model, samples, best, tri, v, alpha, deadline) if bracket else math.inf
+            conv, err_m = _fast_converged(tri, bracket, v, c, gap, h_min, aim, cubic)
         step_a = max(min((psi_w - big_m) / d, 0.02), -0.02)  # Newton on M(alpha) = psi_w, at most about 1 deg
         alpha += step_a
         if alpha < a_lo:
             return None
         if not conv:
-            u_new = _fast_next(tri, v, gap, h_min, last_move) if bracket else v
+            if at_edge and v - du < u_floor:
+                return None  # still rising this far below the scan
+            u_new = v - du if at_edge else _fast_next(tri, v, gap, h_min, last_move) if bracket else v
             last_move = abs(u_new - tri[1][0])
             new = _fast_shoot(prob, [u_new], a_lo, tol, deadline)[0]
             shots += 1
@@ -661,7 +760,9 @@ def _fast_newton(prob: sh.Problem, psi_w: float, theta_c: float, rtol: float, de
                 break
         elif abs(step_a) < 1e-4:
             tol, aim, last = rtol_ode, rtol_ode, True
-            if conv == "flat":  # the loose level cannot locate the maximum: the whole loose bracket, centred on v
+            if conv == "edge":  # the lowest loose sample, and one scan spacing either side of it
+                us = [v - du, v, v + du]
+            elif conv == "flat":  # the loose level cannot locate the maximum: the whole loose bracket, centred on v
                 far = max(v - tri[0][0], tri[2][0] - v)
                 us = [v - far, v, v + far]
             else:  # the loose maximiser, in a stencil narrow at once
@@ -688,9 +789,10 @@ def conical_limit_values(delta: float, phi_w: np.ndarray, rtol: float = 1e-7, de
     iteration on alpha then polishes alpha_c, each step evaluating M with a local family of
     seven shots around the maximising q0 (:func:`_family_limit_values`). For delta >= 30 deg
     and up to _FAST_MAX walls, each limit is instead found from the closed form by Newton's
-    method in alpha and successive parabolas in ln q0 (:func:`_fast_limit`, 10-15 shots
-    instead of 40-60),
-    with the family path where that gives way. For 5 sin delta <= 1 (delta <= 11.54 deg) the
+    method in alpha and successive parabolas in ln q0 (:func:`_fast_limit`, 9-20 shots
+    instead of 40-60), and a wall without a closed form (theta_c <= 0) is shown "impossible"
+    by a few shots at 0.1 deg (:func:`_fast_impossible`), with the family path where either
+    gives way. For 5 sin delta <= 1 (delta <= 11.54 deg) the
     bound is the other end of the range of psi(alpha; q0), the gravity-free field
     (:func:`_gravity_free_conical`).
     """
@@ -705,20 +807,23 @@ def conical_limit_values(delta: float, phi_w: np.ndarray, rtol: float = 1e-7, de
     return _family_limit_values(prob, phi_w, psi_w, rtol, deadline)
 
 
-#: at most this many phi_w go through the fast single-limit path (:func:`_fast_limit`, 10-15
+#: at most this many phi_w go through the fast single-limit path (:func:`_fast_limit`, 9-20
 #: shots each); more share one family (:func:`_limit_family`)
 _FAST_MAX = 8
 
 
 def _fast_limits(prob: sh.Problem, phi_w: np.ndarray, psi_w: np.ndarray, rtol: float, deadline: float | None) -> LimitValues | None:
-    """:func:`_fast_limit` for every phi_w < delta (the rough wall fails as in the family path); the
-    phi_w where it gives way (and those without a closed form) go through the family path together."""
+    """:func:`_fast_limit` for every phi_w < delta (the rough wall fails as in the family path), or
+    :func:`_fast_impossible` where the closed form has no value; a limit below the family's
+    smallest half-angle (0.1 deg) is "impossible", as the family would say. The phi_w where
+    they give way go through the family path together."""
     delta = prob.delta
     kk = phi_w.size
     status, reason = ["ok"] * kk, [""] * kk
     alpha_c, q0c, acc = np.zeros(kk), np.ones(kk), np.zeros(kk)
     n_shots = 0
     rest = []
+    kinds: dict[int, str] = {}
     for j in range(kk):
         if phi_w[j] >= delta:
             status[j], reason[j] = "failed", f"failed: wall is a characteristic (phi_w = delta = {delta:g} deg)"
@@ -726,17 +831,26 @@ def _fast_limits(prob: sh.Problem, phi_w: np.ndarray, psi_w: np.ndarray, rtol: f
         try:
             theta_c = mass_flow_limit_closed_form(delta, float(phi_w[j]))
         except NotApplicable:
-            rest.append(j)
+            shots = _fast_impossible(prob, float(psi_w[j]), rtol, deadline)
+            if shots is None:
+                rest.append(j)
+            else:
+                n_shots += shots
+                status[j], kinds[j] = "not_applicable", "impossible"
+                reason[j] = f"alpha_c < {_CONE_GRID[0]:g} deg for delta = {delta:g}, phi_w = {phi_w[j]:g}: mass flow is impossible"
             continue
         one = _fast_limit(prob, float(psi_w[j]), theta_c, rtol, deadline)
         if one is None:
             rest.append(j)
             continue
-        alpha_c[j], q0c[j], acc[j], shots = one
-        n_shots += shots
+        n_shots += one[3]
+        if one[0] < _CONE_GRID[0]:  # below the family's smallest half-angle: "impossible", as the family says
+            status[j], kinds[j] = "not_applicable", "impossible"
+            reason[j] = f"alpha_c < {_CONE_GRID[0]:g} deg for delta = {delta:g}, phi_w = {phi_w[j]:g}: mass flow is impossible"
+            continue
+        alpha_c[j], q0c[j], acc[j], _ = one
     if deadline is not None and time.perf_counter() > deadline:
         return None
-    kinds: dict[int, str] = {}
     if rest:
         idx = np.array(rest)
         sub = _family_limit_values(prob, phi_w[idx], psi_w[idx], rtol, deadline)
