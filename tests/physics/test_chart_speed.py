@@ -4,7 +4,11 @@
   (silocheck/theory/radial/chart_limits.py), against the family search of
   limits.conical_limit_values at a fine tolerance: the same statuses and reasons, alpha_c within
   the chart's rtol [rad].
-- The chart's fields with and without that path: the same statuses and the same q_w.
+- The chart's fields with and without that path: the same statuses and the same q_w; for
+  28 <= delta < 30 deg (where it hands the walls at the edge of the valid fields on) also the
+  same mass-flow reasons.
+- The check of the edge of the valid fields below 30 deg, whose single solves refine their
+  root only loosely, against the same check with the root refined to the chart's rtol.
 - contour_lines, which traces only the cells the level crosses, against the plain loop over
   every cell it replaced (the same lines, in the same order).
 """
@@ -37,6 +41,52 @@ def test_chart_limits_match_the_family_search(delta):
     assert ok.sum() >= pw.size - 2
     err = np.abs(np.ma.getdata(chart.mass_flow_limit)[ok] - fine.alpha_c[ok])
     assert np.max(err) < math.degrees(1e-6)
+
+
+@pytest.mark.parametrize("delta", [28.0, 28.5, 29.0, 29.5])
+def test_chart_limits_below_30_match_the_family_search(delta):
+    # below 30 deg the chart limits keep only the walls whose limit the family search finds in
+    # the same grid interval, and check the edge of the valid fields on its family
+    pw = _phi(delta)
+    chart = solve_radial_fields(delta, pw, ALPHA, "conical", rtol=1e-6)
+    fine = limits.conical_limit_values(delta, pw, rtol=1e-9)
+    assert chart.mass_flow_status == tuple(fine.status)
+    assert chart.mass_flow_reason == tuple(fine.reason)
+    ok = np.array([s == "ok" for s in fine.status])
+    assert ok.sum() >= pw.size - 3
+    err = np.abs(np.ma.getdata(chart.mass_flow_limit)[ok] - fine.alpha_c[ok])
+    assert np.max(err) < math.degrees(1e-6)
+
+
+@pytest.mark.parametrize("delta", [28.0, 29.5])
+def test_chart_limits_below_30_same_as_without_them(delta, monkeypatch):
+    pw = _phi(delta)
+    new = solve_radial_fields(delta, pw, ALPHA, "conical", rtol=1e-6)
+    monkeypatch.setattr(chart_limits, "applies", lambda prob: False)
+    old = solve_radial_fields(delta, pw, ALPHA, "conical", rtol=1e-6)
+    np.testing.assert_array_equal(new.status_code, old.status_code)
+    assert new.mass_flow_status == old.mass_flow_status
+    assert new.mass_flow_reason == old.mass_flow_reason
+    assert new.reasons == old.reasons
+    ok = new.status_code == 0
+    np.testing.assert_allclose(np.ma.getdata(new.q_wall)[ok], np.ma.getdata(old.q_wall)[ok], rtol=1e-6)
+    lim = ~np.ma.getmaskarray(new.mass_flow_limit)
+    assert np.array_equal(lim, ~np.ma.getmaskarray(old.mass_flow_limit))
+    assert np.max(np.abs(new.mass_flow_limit[lim] - old.mass_flow_limit[lim])) < math.degrees(1e-6)
+
+
+@pytest.mark.parametrize("delta", [22.0, 24.0])
+def test_edge_check_same_with_a_loose_root(delta, monkeypatch):
+    # the single solves of limits._check_edge decide only whether a root exists
+    pw = _phi(delta)
+    loose = limits.conical_limit_values(delta, pw, rtol=1e-6)
+    monkeypatch.setattr(limits, "_EDGE_ROOT_RTOL", 1e-6)
+    tight = limits.conical_limit_values(delta, pw, rtol=1e-6)
+    assert loose.status == tight.status
+    assert loose.reason == tight.reason
+    assert loose.undetermined == tight.undetermined
+    assert len(loose.undetermined) >= pw.size - 3
+    np.testing.assert_array_equal(loose.alpha_c, tight.alpha_c)
 
 
 @pytest.mark.parametrize("delta", [35.0, 60.0])

@@ -25,11 +25,13 @@ chart's first angle are bracketed on the small angles of the family search (0.1-
 small family of their own); a wall whose M lies clearly below psi_w at 0.1 deg is
 "impossible", as there.
 
-Only the clean case is handled here: delta >= 30 deg (the maximum over q0 does not sit at the
-edge of the valid fields, and the limit lies 0-1.2 deg above the closed form theta_c), brackets
-at most 2 deg wide, and a result inside the window theta_c - 0.5 .. theta_c + 2.5 deg. Every
-other wall is returned for :func:`limits.conical_limit_values` to answer, so the results are
-those of that function to its accuracy.
+Only the clean case is handled here: delta >= DELTA_MIN = 28 deg (the maximum over q0 does
+not sit at the edge of the valid fields, and the limit lies 0-1.2 deg above the closed form
+theta_c for delta >= 30 deg, up to 2 deg for 28-30 deg), brackets at most 2 deg wide, and a
+result inside the window theta_c - 0.5 .. theta_c + 2.5 deg. Every other wall is returned for
+:func:`limits.conical_limit_values` to answer, so the results are those of that function to
+its accuracy. Below 30 deg every limit found here gets the check of that function that the
+limit really is the end of the fields (:func:`limits._check_edge`), on the chart's family.
 """
 
 from __future__ import annotations
@@ -42,7 +44,7 @@ import numpy as np
 from silocheck.errors import NotApplicable
 from silocheck.theory.radial import equations as eq
 from silocheck.theory.radial import shooting as sh
-from silocheck.theory.radial.limits import _CONE_GRID, DELTA_EDGE, LimitValues, mass_flow_limit_closed_form
+from silocheck.theory.radial.limits import _CONE_GRID, DELTA_EDGE, LimitValues, _check_edge, _limit_family, mass_flow_limit_closed_form
 
 #: the limit lies this far around the closed form theta_c for delta >= 30 deg [deg] (the window
 #: of the single-limit path: the result must fall inside it, else the family search answers)
@@ -58,16 +60,22 @@ IMPOSSIBLE_MARGIN = 1e-5
 #: the first Newton steps run at this looser ODE tolerance (as the single-limit path)
 LOOSE_TOL = 1e-6
 MAX_ITER = 12
+#: smallest delta tried here [deg]. For 28 <= delta < 30 deg the maximum over q0 is interior
+#: for every wall of a chart up to phi_w = delta - 1 (delta = 28, 28.5, 29, 29.5), so each
+#: limit is found here and only the check of the edge of the valid fields below 30 deg
+#: (:func:`limits._check_edge`, on the chart's family) is added; at delta = 27 - 27.5 deg the
+#: walls with phi_w >= 21-26 deg already sit at that edge and would go to the family search
+DELTA_MIN = 28.0
 
 
 def applies(prob: sh.Problem) -> bool:
-    """Whether the chart limits of this problem are found here (passive cone, delta >= 30 deg).
+    """Whether the chart limits of this problem are tried here (passive cone, delta >= DELTA_MIN).
 
-    Below 30 deg the maximum over q0 sits at the edge of the valid fields at small angles,
-    where M depends on the family's nodes, and the family search with its own family and its
-    check of that edge answers.
+    Further below 30 deg the maximum over q0 of most walls sits at the edge of the valid
+    fields, where M depends on the family's nodes: those walls would all be handed on to the
+    family search, which then builds its own family anyway, so trying here first only costs.
     """
-    return prob.kappa == 1 and prob.shape == "conical" and prob.delta >= DELTA_EDGE and not eq.gravity_free_floor(prob.s, 1, "conical")
+    return prob.kappa == 1 and prob.shape == "conical" and prob.delta >= DELTA_MIN and not eq.gravity_free_floor(prob.s, 1, "conical")
 
 
 def _theta_c(delta: float, phi_w: float) -> float | None:
@@ -92,11 +100,12 @@ def extra_alphas(prob: sh.Problem, phi_w: np.ndarray, alpha_deg: np.ndarray) -> 
 
 def conical_chart_limits(
     prob: sh.Problem, phi_w: np.ndarray, fam: sh.Family, rtol: float, deadline: float | None
-) -> tuple[LimitValues, np.ndarray]:
+) -> tuple[LimitValues, np.ndarray, tuple | None]:
     """Conical limits of every phi_w [deg] from the chart family ``fam``.
 
-    Returns the limits and the indices of phi_w left for :func:`limits.conical_limit_values`
-    (their entries in the limits are placeholders).
+    Returns the limits, the indices of phi_w left for :func:`limits.conical_limit_values`
+    (their entries in the limits are placeholders), and for delta < 30 deg the family search's
+    own family (its ``family`` argument), which was built here, else None.
     """
     k_all = phi_w.size
     status, reason = ["ok"] * k_all, [""] * k_all
@@ -106,7 +115,7 @@ def conical_chart_limits(
     psi_w = np.radians([eq.wall_psi(prob.delta, float(v), 1) for v in phi_w])
     n_shots = 0
     if fam.budget_hit:
-        return LimitValues(status, reason, alpha_c, q0c, acc, 0), np.arange(k_all)
+        return LimitValues(status, reason, alpha_c, q0c, acc, 0), np.arange(k_all), None
     tcs = [None if phi_w[j] >= prob.delta else _theta_c(prob.delta, float(phi_w[j])) for j in range(k_all)]
     columns = [_columns(fam)]
     if any(t is None or t + WINDOW[0] < float(np.degrees(fam.alphas[0])) + MAX_GAP for t in tcs):
@@ -116,7 +125,7 @@ def conical_chart_limits(
             mini = sh.build_family(prob, np.radians(small), 48, sh.ODE_FRACTION * rtol, deadline)
             n_shots += mini.n_rows
             if mini.budget_hit:
-                return LimitValues(status, reason, alpha_c, q0c, acc, n_shots), np.arange(k_all)
+                return LimitValues(status, reason, alpha_c, q0c, acc, n_shots), np.arange(k_all), None
             columns.insert(0, _columns(mini))
     grid, found, u_m, big_m, interior, bottom = (np.concatenate(v) for v in zip(*columns))
     newton: list[tuple[int, float, float, float]] = []  # (index, theta_c, alpha0 [rad], u0)
@@ -166,7 +175,52 @@ def conical_chart_limits(
                 rest.append(j)
             elif both_edge[j][0] > alpha_c[j]:
                 alpha_c[j], q0c[j], acc[j] = both_edge[j]
-    return LimitValues(status, reason, alpha_c, q0c, acc, n_shots, kinds=kinds), np.array(sorted(rest), dtype=int)
+    undetermined: set[int] = set()
+    search = None
+    if prob.delta < DELTA_EDGE:
+        search = _below_edge(prob, phi_w, psi_w, rtol, deadline, status, reason, alpha_c, kinds, rest, undetermined)
+        if search is None:
+            return LimitValues(status, reason, alpha_c, q0c, acc, n_shots), np.arange(k_all), None
+        n_shots += search[1].n_rows + search[-1]
+        search = search[:-1]
+    return LimitValues(status, reason, alpha_c, q0c, acc, n_shots, undetermined, kinds), np.array(sorted(rest), dtype=int), search
+
+
+def _below_edge(prob, phi_w, psi_w, rtol, deadline, status, reason, alpha_c, kinds, rest, undetermined):
+    """delta < 30 deg: keep only the limits the family search would find in the same place (in place).
+
+    Next to the edge of the valid fields M depends on the family's nodes, so the first grid
+    interval where M falls below psi_w is taken from the family search's own family
+    (:func:`limits._limit_family`, the same family it builds): a limit found here stands only
+    where it lies in that interval and the maximum is interior at both its ends there, and a
+    wall the family search would call "impossible" is handed on to it. Every limit that stands
+    then gets that function's check that it really is the end of the fields
+    (:func:`limits._check_edge`) on that family. Returns (grid, family, found, u_m, M, shots)
+    for the family search of the walls handed on, or None on a budget hit.
+    """
+    grid, fam, found, u_m, big_m = _limit_family(prob, phi_w, psi_w, sh.ODE_FRACTION * rtol, deadline)
+    if fam.budget_hit:
+        return None
+    interior = _columns(fam)[4]
+    for j in range(phi_w.size):
+        if status[j] == "failed" or j in rest:
+            continue
+        below = ~found | (big_m < psi_w[j])
+        k = int(np.argmax(below)) if np.any(below) else -1
+        if status[j] == "ok":
+            keep = k >= 1 and interior[k - 1] and interior[k] and grid[k - 1] <= alpha_c[j] <= grid[k]
+        else:  # "impossible" here: the family search says so where its first interval is the first one
+            keep = k == 0
+        if not keep:
+            status[j], reason[j] = "ok", ""
+            kinds.pop(j, None)
+            rest.append(j)
+    st = ["handed on" if j in rest else status[j] for j in range(phi_w.size)]
+    found_edge, shots = _check_edge(prob, phi_w, psi_w, st, reason, alpha_c, rtol, deadline, fam, grid)
+    for j in found_edge:
+        status[j] = st[j]
+        undetermined.add(j)
+    return grid, fam, found, u_m, big_m, shots
 
 
 def _columns(fam: sh.Family) -> tuple:

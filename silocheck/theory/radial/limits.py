@@ -781,7 +781,9 @@ def _fast_newton(prob: sh.Problem, psi_w: float, theta_c: float, rtol: float, de
     return alpha_c, math.exp(v), math.degrees(abs(step_a) + err_m + 10.0 * rtol_ode), shots
 
 
-def conical_limit_values(delta: float, phi_w: np.ndarray, rtol: float = 1e-7, deadline: float | None = None) -> LimitValues:
+def conical_limit_values(
+    delta: float, phi_w: np.ndarray, rtol: float = 1e-7, deadline: float | None = None, family: tuple | None = None
+) -> LimitValues:
     """Radial-field existence limit alpha_c for every phi_w (silocheck docs/theory/exact_fields.md#conical-existence-limit).
 
     One family over q0, sampled on a grid of alpha, gives M(alpha) = max over q0 of psi and so
@@ -795,6 +797,10 @@ def conical_limit_values(delta: float, phi_w: np.ndarray, rtol: float = 1e-7, de
     gives way. For 5 sin delta <= 1 (delta <= 11.54 deg) the
     bound is the other end of the range of psi(alpha; q0), the gravity-free field
     (:func:`_gravity_free_conical`).
+
+    ``family`` is what :func:`_limit_family` returns for this delta and tolerance, where the
+    caller has built it already (below delta = 30 deg it does not depend on phi_w): the family
+    path then uses it instead of building it again.
     """
     prob = sh.Problem(delta, "conical", 1)
     psi_w = np.radians([eq.wall_psi(delta, float(v), 1) for v in phi_w])
@@ -804,7 +810,7 @@ def conical_limit_values(delta: float, phi_w: np.ndarray, rtol: float = 1e-7, de
         fast = _fast_limits(prob, phi_w, psi_w, rtol, deadline)
         if fast is not None:
             return fast
-    return _family_limit_values(prob, phi_w, psi_w, rtol, deadline)
+    return _family_limit_values(prob, phi_w, psi_w, rtol, deadline, family)
 
 
 #: at most this many phi_w go through the fast single-limit path (:func:`_fast_limit`, 9-20
@@ -863,7 +869,9 @@ def _fast_limits(prob: sh.Problem, phi_w: np.ndarray, psi_w: np.ndarray, rtol: f
     return LimitValues(status, reason, alpha_c, q0c, acc, n_shots, kinds=kinds)
 
 
-def _family_limit_values(prob: sh.Problem, phi_w: np.ndarray, psi_w: np.ndarray, rtol: float, deadline: float | None) -> LimitValues:
+def _family_limit_values(
+    prob: sh.Problem, phi_w: np.ndarray, psi_w: np.ndarray, rtol: float, deadline: float | None, family: tuple | None = None
+) -> LimitValues:
     """The existence limits from one family over q0 and an Illinois iteration on alpha (see :func:`conical_limit_values`)."""
     delta = prob.delta
     kk = phi_w.size
@@ -873,8 +881,8 @@ def _family_limit_values(prob: sh.Problem, phi_w: np.ndarray, psi_w: np.ndarray,
     q0c = np.ones(kk)
     acc = np.zeros(kk)
     rtol_ode = sh.ODE_FRACTION * rtol
-    grid, fam, found, u_m, big_m = _limit_family(prob, phi_w, psi_w, rtol_ode, deadline)
-    n_shots = fam.n_rows
+    grid, fam, found, u_m, big_m = family if family is not None else _limit_family(prob, phi_w, psi_w, rtol_ode, deadline)
+    n_shots = 0 if family is not None else fam.n_rows
     if fam.budget_hit:
         why = "failed: the time budget was exhausted before the mass-flow limit family was complete"
         return LimitValues(["failed"] * kk, [why] * kk, alpha_c, q0c, acc, n_shots)
@@ -984,7 +992,11 @@ def _check_edge(prob, phi_w, psi_w, status, reason, alpha_c, rtol, deadline, fam
         found, shots = _edge_ladder(prob, fam, grid, beyond, psi_w[todo], max(rtol, 1e-6) * sh.ODE_FRACTION, deadline)
     for n_j, j in enumerate(todo):
         if found[n_j] is None:
-            one = single.solve_one(prob, math.radians(beyond[n_j]), float(psi_w[j]), max(rtol, 1e-6), deadline)
+            # only whether a root exists counts here, which the walk and the search next to the
+            # edge decide before Brent's method starts: the shots keep the ODE tolerance
+            # ODE_FRACTION max(rtol, 1e-6), the root itself is refined only to _EDGE_ROOT_RTOL
+            tol_ode = max(rtol, 1e-6) * sh.ODE_FRACTION
+            one = single.solve_one(prob, math.radians(beyond[n_j]), float(psi_w[j]), _EDGE_ROOT_RTOL, deadline, tol_ode / _EDGE_ROOT_RTOL)
             shots += one.n_shots if one is not None else 0
             found[n_j] = one is not None and one.found
         if found[n_j]:
@@ -1002,6 +1014,9 @@ def _check_edge(prob, phi_w, psi_w, status, reason, alpha_c, rtol, deadline, fam
 #: halvings of the family bracket at the edge (the single solve of :func:`_check_edge`
 #: bisects its own bracket 40 times, or until it is narrower than 1e-12 in ln q0)
 _EDGE_HALVINGS = 40
+#: the single solve of :func:`_check_edge` refines its root only to this rtol (Brent's xtol
+#: 1e-3 of it in ln q0): the check needs whether there is a root, not where it lies
+_EDGE_ROOT_RTOL = 1e-3
 
 
 def _edge_ladder(prob, fam, grid, beyond, psi_w, rtol_ode, deadline) -> tuple[list, int]:

@@ -684,9 +684,9 @@ def _chart_cone_limits(prob: sh.Problem, pw: np.ndarray, family: sh.Family, rtol
     go through :func:`limits.conical_limit_values` together."""
     from silocheck.theory.radial import limits
 
-    lim, rest = chart_limits.conical_chart_limits(prob, pw, family, rtol, deadline)
+    lim, rest, search = chart_limits.conical_chart_limits(prob, pw, family, rtol, deadline)
     if rest.size:
-        sub = limits.conical_limit_values(prob.delta, pw[rest], rtol=rtol, deadline=deadline)
+        sub = limits.conical_limit_values(prob.delta, pw[rest], rtol=rtol, deadline=deadline, family=search)
         lim.n_shots += sub.n_shots
         for n_j, j in enumerate(rest.tolist()):
             lim.status[j], lim.reason[j] = sub.status[n_j], sub.reason[n_j]
