@@ -814,8 +814,10 @@ def conical_limit_values(
 
 
 #: at most this many phi_w go through the fast single-limit path (:func:`_fast_limit`, 9-20
-#: shots each); more share one family (:func:`_limit_family`)
-_FAST_MAX = 8
+#: shots each, about 13 ms); more share one family (:func:`_limit_family`, about 0.5-0.8 s for
+#: any number of walls: 26 walls at delta 30/45/60 took 0.77/0.53/0.54 s that way against
+#: 0.33-0.36 s one by one, which also avoids the family's bias at delta = 30)
+_FAST_MAX = 32
 
 
 def _fast_limits(prob: sh.Problem, phi_w: np.ndarray, psi_w: np.ndarray, rtol: float, deadline: float | None) -> LimitValues | None:
