@@ -18,6 +18,7 @@ SOURCES: dict[str, str] = {
     "ACI 313": "ACI Committee 313. Standard Practice for Design and Construction of Concrete Silos and Stacking Tubes for Storing Granular Materials (ACI 313) and Commentary (ACI 313R). American Concrete Institute, Farmington Hills, MI.",
     "Airy (1897)": "Airy, W. (1897). The pressure of grain. Minutes of Proceedings of the Institution of Civil Engineers 131, 347-358.",
     "Beverloo et al. (1961)": "Beverloo, W. A., Leniger, H. A. and van de Velde, J. (1961). The flow of granular solids through orifices. Chemical Engineering Science 15, 260-269.",
+    "Brent (1973)": "Brent, R. P. (1973). Algorithms for Minimization without Derivatives. Prentice-Hall, Englewood Cliffs, NJ.",
     "EN 1991-4:2006": "CEN (2006). EN 1991-4:2006 Eurocode 1: Actions on structures. Part 4: Silos and tanks. European Committee for Standardization, Brussels.",
     "Caquot & Kerisel (1948)": "Caquot, A. and Kerisel, J. (1948). Tables for the Calculation of Passive Pressure, Active Pressure and Bearing Capacity of Foundations. Gauthier-Villars, Paris.",
     "Carson & Craig (2015)": "Carson, J. W. and Craig, D. A. (2015). Silo design codes: their limits and inconsistencies. Procedia Engineering 102, 647-656.",

@@ -61,6 +61,7 @@ from silocheck.errors import DomainError
 from silocheck.theory._domain import angle_open, positive
 from silocheck.theory.flow_function import FlowFunction
 from silocheck.theory.outcome import Outcome
+from silocheck.theory.roots import brent_root
 from silocheck.units import G_STANDARD
 
 # ----------------------------------------------------------------------------------------------
@@ -490,16 +491,13 @@ def _crossing_below(flow_function: FlowFunction, ff: float, lo: float) -> float 
     with b < 1) is above it as sigma_1 -> 0, so it crosses in between.
     """
 
-    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-    from scipy.optimize import brentq
-
     def gap(x: float) -> float:
         return float(flow_function._values(np.array([x]))[0]) - x / ff
 
     floor = _BELOW_DATA_FLOOR * lo
     if not gap(floor) > 0.0:
         return None
-    return float(brentq(gap, floor, lo, xtol=1e-12 * lo))
+    return float(brent_root(gap, floor, lo, xtol=1e-12 * lo))
 
 
 def _search_range(flow_function: FlowFunction, sigma_1_range) -> tuple[float, float]:
@@ -515,13 +513,10 @@ def _search_range(flow_function: FlowFunction, sigma_1_range) -> tuple[float, fl
 
 def _crossings(fun: Callable[[float], float], grid: np.ndarray, h: np.ndarray) -> tuple[float, ...]:
     """All sign changes and exact zeros of h on the grid, refined with Brent's method."""
-    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-    from scipy.optimize import brentq
-
     roots: list[float] = [float(x) for x, v in zip(grid, h, strict=True) if v == 0.0]
     xtol = 1e-12 * float(grid[-1])
     for i in np.nonzero((np.signbit(h[:-1]) != np.signbit(h[1:])) & (h[:-1] != 0.0) & (h[1:] != 0.0))[0]:  # no product: it could overflow
-        roots.append(float(brentq(fun, grid[i], grid[i + 1], xtol=xtol)))
+        roots.append(float(brent_root(fun, grid[i], grid[i + 1], xtol=xtol)))
     return tuple(sorted(set(roots)))
 
 

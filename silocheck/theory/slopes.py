@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 from silocheck.theory._domain import angle_open, non_negative, positive
+from silocheck.theory.roots import brent_root
 
 
 def cohesionless_max_slope_angle(phi: float) -> float:
@@ -286,9 +287,6 @@ def cohesive_slope_max_angle(h: float, c: float, phi: float, gamma: float) -> fl
     if cohesive_slope_height_ratio(90.0, phi) >= target:
         return 90.0
 
-    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-    from scipy.optimize import brentq
-
     def excess(theta: float) -> float:
         return cohesive_slope_height_ratio(theta, phi) - target
 
@@ -297,4 +295,4 @@ def cohesive_slope_max_angle(h: float, c: float, phi: float, gamma: float) -> fl
     low = phi + 1e-10
     if excess(low) <= 0.0:
         return low  # theta_max lies within 1e-10 deg of phi (c/(gamma h) below about 1e-24)
-    return float(brentq(excess, low, 90.0, xtol=1e-12))
+    return float(brent_root(excess, low, 90.0, xtol=1e-12))

@@ -27,6 +27,7 @@ import numpy as np
 from silocheck.errors import DomainError
 from silocheck.theory._domain import angle_open, kappa_sign, non_negative, positive, wall_friction
 from silocheck.theory.outcome import Outcome
+from silocheck.theory.roots import brent_minimize
 from silocheck.theory.wedges import _alpha_bounds
 
 #: Grid points of the alpha scan (silocheck docs/theory/walls.md#search-over-slip-angles).
@@ -269,16 +270,13 @@ def _golden_refine(w: _Wedge, h: np.ndarray, left: np.ndarray, right: np.ndarray
 
 def _brent_refine(w: _Wedge, h: float, left: float, right: float) -> tuple[float, float]:
     """Bounded Brent maximisation of the objective on [left, right] for one wall height."""
-    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-    from scipy.optimize import minimize_scalar
-
     hh = np.array([[h]])
 
     def neg(alpha: float) -> float:
         val = float(_objective(w, hh, np.array([[alpha]]))[0, 0])
         return -val if math.isfinite(val) else math.inf
 
-    res = minimize_scalar(neg, bounds=(left, right), method="bounded", options={"xatol": ALPHA_XTOL})
+    res = brent_minimize(neg, left, right, xatol=ALPHA_XTOL)
     return float(res.x), -float(res.fun)
 
 

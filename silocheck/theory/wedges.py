@@ -27,6 +27,7 @@ import numpy as np
 from silocheck.errors import DomainError, NotApplicable
 from silocheck.theory._domain import angle_open, kappa_sign, non_negative, positive, wall_friction
 from silocheck.theory.outcome import Outcome
+from silocheck.theory.roots import brent_minimize
 
 # --------------------------------------------------------------------------------------------
 # 1. Vertical wall, horizontal fill
@@ -806,13 +807,10 @@ def seismic_wedge_force(
     j = int(np.argmax(obj))
     left, right = (grid[j - 1] if j > 0 else lo), (grid[j + 1] if j + 1 < grid.size else hi)  # the extremum may lie at an end (i = phi)
 
-    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-    from scipy.optimize import minimize_scalar
-
     def neg(alpha: float) -> float:
         val = -kappa * float(_seismic_force(np.array([alpha]), *args)[0])
         return -val if math.isfinite(val) else math.inf
 
-    res = minimize_scalar(neg, bounds=(left, right), method="bounded", options={"xatol": SEISMIC_ALPHA_XTOL})
+    res = brent_minimize(neg, left, right, xatol=SEISMIC_ALPHA_XTOL)
     alpha, best = (float(res.x), -float(res.fun)) if -float(res.fun) > obj[j] else (float(grid[j]), float(obj[j]))
     return SeismicWedgeResult(kappa, psi, -kappa * best, alpha)

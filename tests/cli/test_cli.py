@@ -319,3 +319,25 @@ def test_starting_the_cli_and_loading_the_plugins_does_not_import_scipy():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
     assert out.stdout.strip() == "[]", out.stdout
+
+
+def test_a_bin_run_does_not_import_scipy():
+    """coal_bin runs the bin, hopper and bunker methods (exact_bunker, radial_field, jenike, ...) on the plain-float
+    DOP853 and Brent of silocheck, so a bin run does not pay scipy's 1 s import (docs/performance.md#the-cli-end-to-end)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "import silocheck\n"
+        "from silocheck.plugins import load_registry\n"
+        "from silocheck.runner import run_scene\n"
+        "reg = load_registry([])\n"
+        f"scene = silocheck.load({str(EXAMPLES / 'coal_bin.toml')!r}, registry=reg)\n"
+        "report = run_scene(scene, reg)\n"
+        "print(sum(r.status == 'ok' for r in report.results))\n"
+        "print(sorted(m for m in sys.modules if m == 'scipy' or m.startswith('scipy.')))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
+    n_ok, imported = out.stdout.strip().splitlines()
+    assert int(n_ok) >= 10 and imported == "[]", out.stdout

@@ -9,7 +9,6 @@ characteristic the integration runs in psi instead of X.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -32,18 +31,18 @@ from silocheck.theory.bunker_field.equations import (
     x_rhs_cylinder,
     x_rhs_plane,
 )
+from silocheck.theory.bunker_field.ode import OdeRun, dop853
 from silocheck.theory.bunker_field.results import BunkerFieldResult, CentrelineShot
-
-if TYPE_CHECKING:
-    from scipy.optimize import OptimizeResult
+from silocheck.theory.roots import brent_root
 
 MAX_SCAN = 60
 
 
-def integration_failure(sol: OptimizeResult) -> str:
-    """Why a ``solve_ivp`` integration stopped, in the words of a design report, from its typed ``status``.
+def integration_failure(sol: OdeRun) -> str:
+    """Why an integration stopped, in the words of a design report, from its typed ``status``.
 
-    ``status == -1`` is a failed step. The integrations here use DOP853, an explicit Runge-Kutta
+    ``status == -1`` is a failed step (the codes of :class:`~silocheck.theory.bunker_field.ode.OdeRun`,
+    which are solve_ivp's). The integrations here use DOP853, an explicit Runge-Kutta
     pair (Dormand & Prince (1980); Hairer et al. (1993), section II.5), whose step fails only
     when the step size that would keep the error within the tolerance falls below the spacing
     of floating-point numbers. Any other status stopped early (an event) before the end of
@@ -137,14 +136,10 @@ def shoot_from_centreline(
         return y[0] - 1.0
 
     reach_wall.terminal = stall  # the stall branch is unbounded: stop at the wall
-    # imported when needed: scipy takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-    from scipy.integrate import solve_ivp
-
-    sol = solve_ivp(
+    sol = dop853(
         psi_rhs(shape),
         (t0, chi_stop),
         y0,
-        method="DOP853",
         rtol=rtol,
         atol=abs_tolerances(rtol, 1.0, P0),
         args=(s, kappa),
@@ -224,14 +219,10 @@ class Shooter:
 
         singular.terminal = True
         self.shots += 1
-        # imported when needed: scipy takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-        from scipy.integrate import solve_ivp
-
-        sol = solve_ivp(
+        sol = dop853(
             rhs,
             (t0, 1.0),
             y0,
-            method="DOP853",
             rtol=self.rtol,
             atol=abs_tolerances(self.rtol, chi_scale, P0),
             args=(s, kappa),
@@ -247,14 +238,10 @@ class Shooter:
         s, kappa = self.s, self.kappa
         t0, y0 = psi_path_start(P0, s, kappa, self.shape, self.r0)
         self.shots += 1
-        # imported when needed: scipy takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-        from scipy.integrate import solve_ivp
-
-        sol = solve_ivp(
+        sol = dop853(
             psi_rhs(self.shape),
             (t0, self.wall.chi),
             y0,
-            method="DOP853",
             rtol=self.rtol,
             atol=abs_tolerances(self.rtol, 1.0, P0),
             args=(s, kappa),
@@ -335,10 +322,7 @@ class Shooter:
             return lo
         if f_hi == 0.0:
             return hi
-        # imported when needed: scipy takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-        from scipy.optimize import brentq
-
-        return brentq(self.residual, lo, hi, xtol=1e-3 * self.rtol * lo, rtol=max(1e-3 * self.rtol, 1e-15), maxiter=200)
+        return brent_root(self.residual, lo, hi, xtol=1e-3 * self.rtol * lo, rtol=max(1e-3 * self.rtol, 1e-15), maxiter=200)
 
     # -- the final field ------------------------------------------------------------------
     def _invert(self, sol, target, t0):

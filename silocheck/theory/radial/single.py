@@ -16,7 +16,7 @@ shots is kept small:
    a hump of psi(alpha; q0) (near the conical mass-flow limit the two roots sit on either
    side of it): the hump is maximised and, if it rises above psi_w, [u_max, the point above]
    brackets the main-branch root (never the smaller-q0 one);
-3. Brent's method (scipy.optimize.brentq) refines the root in the bracket.
+3. Brent's method (:func:`silocheck.theory.roots.brent_root`) refines the root in the bracket.
 
 Anything unexpected (a trajectory that stops early inside the walk, a budget hit) is reported
 as ``None`` so that the caller falls back to the family solver, which is slower but handles
@@ -33,9 +33,10 @@ from silocheck.theory.radial import equations as eq
 from silocheck.theory.radial import shooting as sh
 from silocheck.theory.radial.dopri import BUDGET, DONE
 from silocheck.theory.radial.scalar import integrate_one
+from silocheck.theory.roots import brent_minimize, brent_root
 
 _STEP0, _STEP_MAX, _STEP_MIN = 0.3, 1.0, 0.02
-_BIG = 10.0  # |g| used for a trajectory that stopped early, so that brentq stays finite [rad]
+_BIG = 10.0  # |g| used for a trajectory that stopped early, so that Brent stays finite [rad]
 #: bisections towards the edge of the valid fields (a scalar shot is cheap, so the single solve
 #: looks 2**-40 of the bracket close; the chart gives up after sh.EDGE_BISECTIONS)
 EDGE_BISECTIONS_ONE = 40
@@ -115,9 +116,6 @@ def solve_one(
 
     Shots run at the ODE tolerance ``ode_fraction * rtol``.
     """
-    # imported when needed: scipy.optimize takes about 1 s to import (docs/performance.md#the-cli-end-to-end)
-    from scipy.optimize import brentq, minimize_scalar
-
     shoot = _Shooter(prob, alpha, psi_w, ode_fraction * rtol, deadline)
     lo, hi = prob.q0_range()
     u_bot, u_top = math.log(lo), math.log(hi)
@@ -158,9 +156,7 @@ def solve_one(
         elif not hump_done:
             # passed a hump without a sign change: maximise it between u_n and the point above u_l
             u_up = pts[-2][0] if len(pts) >= 2 else u_l
-            res = minimize_scalar(
-                lambda u: -gt(u) if math.isfinite(gt(u)) else _BIG, bounds=(u_n, u_up), method="bounded", options={"xatol": 1e-4}
-            )
+            res = brent_minimize(lambda u: -gt(u) if math.isfinite(gt(u)) else _BIG, u_n, u_up, xatol=1e-4)
             if shoot.budget:
                 return None
             if -res.fun > 0.0:
@@ -205,7 +201,7 @@ def solve_one(
     # near the singular set g can be so steep that xtol must shrink before |g| is small
     xtol = max(1e-3 * rtol, 1e-14)
     for _ in range(4):
-        u_root = brentq(fun, a, b, xtol=xtol, rtol=1e-15, maxiter=200)
+        u_root = brent_root(fun, a, b, xtol=xtol, rtol=1e-15, maxiter=200)
         if shoot.budget:
             return None
         g, q_w, st = shoot(u_root)
