@@ -70,6 +70,11 @@ OUTLET_FRICTION_ITERATIONS, OUTLET_FRICTION_TOL = 25, 0.01
 STRESS_ITERATIONS, STRESS_DELTA_TOL, STRESS_DENSITY_RTOL = 6, 0.01, 1e-4
 #: Largest half-angle of the Jenike chart a run keeps for reports [deg].
 CHART_ALPHA_MAX = {"conical": 50.0, "wedge": 65.0}
+#: Coarsest relative accuracy of the radial fields of that chart [-]: a chart is read by eye, and
+#: at 1e-4 its lines move by less than 1e-3 deg (the limit of delta 50, phi_w 20: 2.4e-4 deg
+#: from the 1e-6 value), a thousandth of a grid cell, for a third less work (0.53 s against
+#: 0.76 s at delta 50). A coarser ``rtol`` the scene asks for is used as it is.
+CHART_RTOL = 1e-4
 
 
 class JenikeOptions(BaseModel):
@@ -957,7 +962,7 @@ class Jenike(Method):
         out = ctx.out
         try:
             # a wedge's boundary (the cone's + 10 deg) runs further out than a cone's
-            chart = ctx.shared.solve(jenike_chart, delta, shape, 40.0, CHART_ALPHA_MAX[shape], 1.0, rtol=options.rtol)
+            chart = ctx.shared.solve(jenike_chart, delta, shape, 40.0, CHART_ALPHA_MAX[shape], 1.0, rtol=max(options.rtol, CHART_RTOL))
         except DomainError as exc:
             out.warn(f"Jenike chart not made: {exc}")
         else:

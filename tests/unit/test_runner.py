@@ -178,6 +178,20 @@ def test_charts_are_made_when_asked(registry):
     assert with_charts.charts["jenike_chart"]["delta"] == 40.0 and with_charts.charts["flow_function"]["ff"] == with_charts.values["flow_factor"]
 
 
+def test_the_report_chart_is_solved_no_finer_than_it_is_read(registry):
+    """The Jenike chart of a run is solved at rtol 1e-4 unless the scene asks for coarser; its boundary stays within 1e-3 deg of the method's limit."""
+    scene = scene_from_dict(BIN, registry.materials)
+    result = run_scene(scene, registry, methods=["jenike"], charts=True).results[0]
+    chart = result.charts["jenike_chart"]
+    assert any("radial field rtol 0.0001" in n for n in chart["notes"])
+    limits = dict(zip(chart["phi_w"], chart["mass_flow_limit"], strict=True))
+    phi_w = scene.hopper_wall_friction_angle
+    assert abs(limits[phi_w] - result.values["mass_flow_limit"]) < 1e-3
+    coarse = scene_from_dict({**BIN, "run": {"accuracy": 1e-3}}, registry.materials)
+    notes = run_scene(coarse, registry, methods=["jenike"], charts=True).results[0].charts["jenike_chart"]["notes"]
+    assert any("radial field rtol 0.001" in n for n in notes)
+
+
 def test_results_hash_is_reproducible_with_chart_data(registry):
     """Chart data (which carries solver timings) is not part of the results hash."""
     scene = scene_from_dict(BIN, registry.materials)
