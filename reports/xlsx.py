@@ -63,11 +63,10 @@ def _header(ws: Worksheet, row: int, names: Sequence[str], col: int = 1) -> None
 
 def _widths(ws: Worksheet, limit: int = 60) -> None:
     widths: dict[int, int] = {}
-    for row in ws.iter_rows():
-        for cell in row:
-            if cell.value is not None:
-                text = cell.value if isinstance(cell.value, str) else f"{cell.value:.4g}" if isinstance(cell.value, float) else str(cell.value)
-                widths[cell.column] = max(widths.get(cell.column, 0), min(limit, len(text) + 2))
+    for cell in list(ws._cells.values()):  # the written cells only: iter_rows would create every empty cell of the rectangle
+        if cell.value is not None:
+            text = cell.value if isinstance(cell.value, str) else f"{cell.value:.4g}" if isinstance(cell.value, float) else str(cell.value)
+            widths[cell.column] = max(widths.get(cell.column, 0), min(limit, len(text) + 2))
     for col, width in widths.items():
         ws.column_dimensions[get_column_letter(col)].width = max(8, width)
 
