@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import importlib.util
 
 import pytest
 
@@ -16,6 +17,20 @@ BUNKER = {
     "wall": {"friction_angle": 20.0},
     "bunker": {"section": "circular", "diameter": 2.0, "height": 5.0},
 }
+
+
+#: What the test extras add that the tests import (pyproject.toml [project.optional-dependencies] test).
+TEST_EXTRAS = ("pypdf", "hypothesis")
+
+
+def pytest_configure(config):
+    """One clear message, not a collection error per module, when the test extras are not installed."""
+    missing = [name for name in TEST_EXTRAS if importlib.util.find_spec(name) is None]
+    if missing:
+        raise pytest.UsageError(
+            f"the tests need silocheck's test extras (not installed: {', '.join(missing)}): "
+            "pip install -e '.[test]' -e ./plugins/silocheck-en1991-4 (the README's second command)"
+        )
 
 
 @pytest.fixture(autouse=True)
